@@ -1,0 +1,37 @@
+# auf_core_types: value types every module may use (Eigen only).
+add_library(auf_core_types
+  src/types/access_point.cpp
+  src/types/occupancy_grid.cpp
+  src/types/scan_survey.cpp
+  src/error.cpp
+  src/rng.cpp
+)
+add_library(auf::core_types ALIAS auf_core_types)
+target_include_directories(auf_core_types PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+target_link_libraries(auf_core_types PUBLIC Eigen3::Eigen)
+auf_set_warnings(auf_core_types)
+
+# auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
+add_library(auf_core
+  src/io/atomic_file.cpp
+  src/io/map_io.cpp
+  src/io/scan_logs.cpp
+  src/io/scenario_yaml.cpp
+  src/io/text_table.cpp
+  src/io/yaml_fields.cpp
+  src/logging.cpp
+  src/scenario.cpp
+  src/store/metrics.cpp
+  src/store/run_store.cpp
+)
+add_library(auf::core ALIAS auf_core)
+target_include_directories(auf_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(auf_core
+  PUBLIC auf_core_types nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE yaml-cpp SQLite::SQLite3 OpenSSL::Crypto opencv_core opencv_imgcodecs
+          auf_libsvm auf_lbfgspp)
+auf_set_warnings(auf_core)

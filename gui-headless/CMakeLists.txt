@@ -1,0 +1,14 @@
+# The composition root: pipeline jobs (auf_app) and the `auf` executable.
+add_library(auf_app
+  src/pipeline.cpp
+)
+target_include_directories(auf_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(auf_app PUBLIC auf_core auf_robot auf_render auf_reports)
+auf_set_warnings(auf_app)
+
+add_executable(auf
+  src/main.cpp
+  src/progress_bar.cpp
+)
+target_link_libraries(auf PRIVATE auf_app CLI11::CLI11)
+auf_set_warnings(auf)

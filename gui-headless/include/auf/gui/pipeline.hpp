@@ -1,0 +1,43 @@
+#pragma once
+/// \file
+/// The jobs behind the `auf` commands, composed from core and robot. Each writes one run folder
+/// atomically (RunWriter) and returns where it went.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "auf/core/logging.hpp"
+#include "auf/core/scenario.hpp"
+#include "auf/core/types/survey.hpp"
+
+namespace auf::gui {
+
+/// Runs a scenario into `out_dir`: floors (generated or loaded), APs, and every stage available.
+/// `scenario_file` (may be empty for the embedded default) is hashed into the manifest.
+/// \throws auf::Error subclasses on bad input or I/O; nothing is left under `out_dir` then.
+std::filesystem::path RunScenario(const ScenarioParams& params, const std::filesystem::path& out_dir,
+                                  const std::filesystem::path& scenario_file,
+                                  const ProgressHooks& hooks = {});
+
+/// Input of `auf import`.
+struct ImportRequest {
+  std::string format;                      ///< "scanlog" or "auf-wide".
+  std::filesystem::path scans;             ///< The scan file.
+  std::filesystem::path ap_list;           ///< auf-wide: the AP list (AP.txt).
+  std::filesystem::path ap_table;          ///< scanlog: optional AP table CSV pairing BSSIDs.
+  std::filesystem::path map;               ///< Optional ROS map YAML of the floor.
+  std::string floor = "F1";                ///< Floor name given to the import.
+  int day = 0;                             ///< Survey day.
+  SurveyMethod method = SurveyMethod::kUnspecified;
+};
+
+/// Imports a real log into a run folder. \throws auf::Error subclasses.
+std::filesystem::path RunImport(const ImportRequest& request, const std::filesystem::path& out_dir,
+                                const ProgressHooks& hooks = {});
+
+/// A human-readable summary of a run folder (for `auf info`). \throws IoError, InputError.
+std::string DescribeRun(const std::filesystem::path& run_dir);
+
+}  // namespace auf::gui

@@ -1,0 +1,139 @@
+// auf: command-line front end of the AuF workbench.
+// Exit codes: 0 success; 2 bad input, configuration or I/O (one line naming file, line and
+// field); 3 internal error (a bug); CLI11's own codes for usage errors.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
+#include "auf/core/logging.hpp"
+#include "auf/core/version.hpp"
+#include "auf/gui/pipeline.hpp"
+#include "progress_bar.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+
+auf::ProgressHooks HooksFor(auf::gui::ProgressBar& bar) {
+  auf::ProgressHooks hooks;
+  hooks.progress = [&bar](std::string_view stage, double fraction) { bar.Update(stage, fraction); };
+  return hooks;
+}
+
+void PrintFinished(const std::filesystem::path& run) {
+  std::printf("run folder: %s\n", std::filesystem::absolute(run).string().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"auf: autonomous WiFi fingerprinting workbench (AuF, Dai, He and Zhang)", "auf"};
+  app.set_version_flag("--version", std::string("auf ") + auf::kVersion + " (" + auf::kGitDescribe + ")");
+  app.require_subcommand(1);
+  bool verbose = false, quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Log debug messages to stderr");
+  app.add_flag("-q,--quiet", quiet, "Log only errors");
+
+  // auf demo
+  auto* demo = app.add_subcommand("demo", "Run the embedded default scenario (no files needed)");
+  std::string demo_out = "auf-demo";
+  std::optional<std::uint64_t> demo_seed;
+  bool print_scenario = false;
+  demo->add_option("--out", demo_out, "Run folder to write (replaced atomically)")->capture_default_str();
+  demo->add_option("--seed", demo_seed, "Override the scenario seed");
+  demo->add_flag("--print-scenario", print_scenario,
+                 "Print the default scenario YAML (a starting point for `auf run`) and exit");
+
+  // auf run
+  auto* run = app.add_subcommand("run", "Run a scenario YAML file");
+  std::string scenario_path, run_out;
+  std::optional<std::uint64_t> run_seed;
+  run->add_option("scenario", scenario_path, "Scenario YAML")->required();
+  run->add_option("--out", run_out, "Run folder to write (replaced atomically)")->required();
+  run->add_option("--seed", run_seed, "Override the scenario seed");
+
+  // auf import
+  auto* import = app.add_subcommand("import", "Import a real scan log into a run folder");
+  import->require_subcommand(1);
+  auf::gui::ImportRequest request;
+  std::string import_out, method = "unspecified";
+  auto add_common = [&](CLI::App* sub) {
+    sub->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
+    sub->add_option("--map", request.map, "ROS map YAML of the floor")->check(CLI::ExistingFile);
+    sub->add_option("--floor", request.floor, "Floor name")->capture_default_str();
+    sub->add_option("--day", request.day, "Survey day")->capture_default_str();
+    sub->add_option("--method", method,
+                    "Survey method: without-sojourn, with-sojourn, resurvey, unspecified")
+        ->capture_default_str();
+  };
+  auto* scanlog = import->add_subcommand("scanlog", "Long scan-log CSV: one row per reading");
+  scanlog->add_option("scans", request.scans, "Scan-log CSV")->required();
+  scanlog->add_option("--aps", request.ap_table,
+                      "AP table CSV (name,ssid,bssid_24,bssid_5,x_m,y_m) pairing BSSIDs into APs");
+  add_common(scanlog);
+  auto* wide = import->add_subcommand("auf-wide", "AuF authors' wide CSV with an AP list file");
+  wide->add_option("scans", request.scans, "Wide CSV (t, x, y, N x 2.4 GHz, N x 5 GHz)")->required();
+  wide->add_option("--ap-list", request.ap_list, "AP list (2N BSSIDs in column order)")->required();
+  add_common(wide);
+
+  // auf info
+  auto* info = app.add_subcommand("info", "Summarise a run folder");
+  std::string info_run;
+  info->add_option("run", info_run, "Run folder")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  auf::SetLogLevel(quiet ? spdlog::level::err : verbose ? spdlog::level::debug : spdlog::level::info);
+  auto log = auf::Logger("cli");
+
+  try {
+    auf::gui::ProgressBar bar;
+    if (*demo) {
+      if (print_scenario) {
+        std::cout << auf::DefaultScenarioYaml();
+        return 0;
+      }
+      auf::ScenarioParams params = auf::DefaultScenario();
+      if (demo_seed) params.seed = *demo_seed;
+      log->info("default scenario '{}', seed {}, {} floors", params.name, params.seed,
+                params.floors.size());
+      const auto folder = auf::gui::RunScenario(params, demo_out, {}, HooksFor(bar));
+      bar.Finish();
+      PrintFinished(folder);
+    } else if (*run) {
+      auf::ScenarioParams params = auf::LoadScenarioYaml(scenario_path);
+      if (run_seed) params.seed = *run_seed;
+      log->info("scenario '{}' from {}, seed {}", params.name, scenario_path, params.seed);
+      const auto folder = auf::gui::RunScenario(params, run_out, scenario_path, HooksFor(bar));
+      bar.Finish();
+      PrintFinished(folder);
+    } else if (*import) {
+      request.format = *scanlog ? "scanlog" : "auf-wide";
+      const auto parsed = auf::ParseSurveyMethod(method);
+      if (!parsed) {
+        throw auf::ConfigError("--method '" + method +
+                               "': must be without-sojourn, with-sojourn, resurvey or unspecified");
+      }
+      request.method = *parsed;
+      const auto folder = auf::gui::RunImport(request, import_out, HooksFor(bar));
+      bar.Finish();
+      PrintFinished(folder);
+    } else if (*info) {
+      std::cout << auf::gui::DescribeRun(info_run);
+    }
+  } catch (const auf::InternalError& e) {
+    std::fprintf(stderr, "auf: internal error (please report): %s\n", e.what());
+    return kExitInternal;
+  } catch (const auf::Error& e) {
+    std::fprintf(stderr, "auf: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "auf: internal error (please report): %s\n", e.what());
+    return kExitInternal;
+  }
+  return 0;
+}

@@ -1,0 +1,241 @@
+#include "auf/gui/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/map_io.hpp"
+#include "auf/core/io/scan_logs.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
+#include "auf/core/rng.hpp"
+#include "auf/core/store/run_store.hpp"
+#include "auf/core/types/floor_plan.hpp"
+#include "auf/core/version.hpp"
+#include "auf/robot/world/ap_placement.hpp"
+#include "auf/robot/world/floor_generator.hpp"
+
+namespace auf::gui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class Stopwatch {
+ public:
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// Writes the floor's map (ROS yaml + pgm) and AP table under floors/ and into run.sqlite.
+void StoreFloor(RunWriter& writer, const std::string& name, const OccupancyGrid& map,
+                const ApTable& aps) {
+  if (!map.empty()) WriteRosMap(map, writer.staging_dir() / "floors" / (name + ".yaml"));
+  std::ostringstream table;
+  WriteApTableCsv(table, aps);
+  WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_aps.csv"), table.str());
+  writer.database().WriteFloor(StoredFloor{name, map, aps});
+}
+
+/// Map statistics shared by generated and imported floors.
+void MapMetrics(Metrics& metrics, const std::string& prefix, const OccupancyGrid& map) {
+  const double cell_m2 = map.resolution_m() * map.resolution_m();
+  metrics.Set(prefix + ".map_width_m", map.width_m());
+  metrics.Set(prefix + ".map_height_m", map.height_m());
+  metrics.Set(prefix + ".free_area_m2", static_cast<double>(map.Count(OccupancyGrid::kFree)) * cell_m2);
+  metrics.Set(prefix + ".occupied_area_m2",
+              static_cast<double>(map.Count(OccupancyGrid::kOccupied)) * cell_m2);
+}
+
+void FloorPlanMetrics(Metrics& metrics, const std::string& prefix, const FloorPlan& plan) {
+  std::map<std::string, int> rooms;
+  for (const Room& room : plan.rooms) ++rooms[room.kind];
+  for (const auto& [kind, count] : rooms) metrics.Set(prefix + ".rooms." + kind, count);
+  std::map<std::string, double> wall_m;
+  for (const WallSegment& wall : plan.walls) {
+    wall_m[std::string(WallMaterialName(wall.material))] += (wall.b_m - wall.a_m).norm();
+  }
+  for (const auto& [material, length] : wall_m) metrics.Set(prefix + ".walls_m." + material, length);
+  metrics.Set(prefix + ".doors", static_cast<double>(plan.doors.size()));
+}
+
+}  // namespace
+
+fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
+                     const fs::path& scenario_file, const ProgressHooks& hooks) {
+  params.Validate(scenario_file.empty() ? "<default scenario>" : scenario_file.string());
+  Stopwatch total;
+  RunWriter writer(out_dir);
+  writer.manifest()["job"] = "scenario";
+  writer.manifest()["scenario"] = ScenarioToJson(params);
+  writer.manifest()["seed"] = params.seed;
+  if (!scenario_file.empty()) writer.RecordInputFile(scenario_file);
+  writer.database().WriteScenario(params.name, params.seed, ScenarioToYaml(params));
+  Metrics& metrics = writer.metrics();
+  metrics.Set("scenario.floors", static_cast<double>(params.floors.size()));
+
+  Rng root(params.seed);
+  for (std::size_t i = 0; i < params.floors.size(); ++i) {
+    const FloorSpec& spec = params.floors[i];
+    hooks.CheckCancel();
+    hooks.Report("floor " + spec.name, static_cast<double>(i) / params.floors.size());
+    Stopwatch watch;
+    const std::string prefix = "floor." + spec.name;
+    Rng floor_rng = root.Fork("floor/" + spec.name);
+    OccupancyGrid map;
+    ApTable aps;
+    if (spec.layout == FloorLayout::kMap) {
+      writer.RecordInputFile(spec.map_file);
+      map = ReadRosMap(spec.map_file);
+      if (spec.ap_table_file.empty()) {
+        throw ConfigError("floor '" + spec.name +
+                          "': ap_table_file is required with layout 'map' (AP placement on a "
+                          "loaded map needs its room structure)");
+      }
+    } else {
+      Floor floor = robot::GenerateFloor(spec, static_cast<int>(i), floor_rng);
+      FloorPlanMetrics(metrics, prefix, floor.plan);
+      map = std::move(floor.map);
+      aps = std::move(floor.aps);
+    }
+    if (!spec.ap_table_file.empty()) {
+      writer.RecordInputFile(spec.ap_table_file);
+      aps = ReadApTableCsv(spec.ap_table_file);
+    }
+    MapMetrics(metrics, prefix, map);
+    std::size_t dual = 0;
+    for (const AccessPoint& ap : aps.aps()) dual += ap.IsDualBand() ? 1 : 0;
+    metrics.Set(prefix + ".aps", static_cast<double>(aps.size()));
+    metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
+    StoreFloor(writer, spec.name, map, aps);
+    const double seconds = watch.Seconds();
+    metrics.Set("compute." + spec.name + ".floor_s", seconds);
+    writer.RecordTiming("floor." + spec.name, seconds);
+  }
+  hooks.Report("writing run", 1.0);
+  metrics.Set("compute.total_s", total.Seconds());
+  writer.RecordTiming("total", total.Seconds());
+  writer.Commit();
+  return out_dir;
+}
+
+fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
+                   const ProgressHooks& hooks) {
+  Stopwatch total;
+  if (request.floor.empty() || request.floor.find_first_of("/\\. \t") != std::string::npos) {
+    throw ConfigError("--floor '" + request.floor + "': use letters, digits, '-' and '_' only");
+  }
+  ScanLog log;
+  hooks.Report("reading " + request.scans.string(), 0.0);
+  if (request.format == "scanlog") {
+    ScanLogReadOptions options;
+    if (!request.ap_table.empty()) options.known_aps = ReadApTableCsv(request.ap_table);
+    log = ReadScanLogCsv(request.scans, options);
+  } else if (request.format == "auf-wide") {
+    if (request.ap_list.empty()) throw ConfigError("import auf-wide: --ap-list is required");
+    log = ReadAufWideCsv(request.scans, request.ap_list);
+  } else {
+    throw ConfigError("import: unknown format '" + request.format + "' (scanlog, auf-wide)");
+  }
+  OccupancyGrid map;
+  if (!request.map.empty()) map = ReadRosMap(request.map);
+
+  RunWriter writer(out_dir);
+  writer.manifest()["job"] = "import";
+  writer.manifest()["import"] = {{"format", request.format},
+                                 {"floor", request.floor},
+                                 {"day", request.day},
+                                 {"method", std::string(SurveyMethodName(request.method))}};
+  for (const fs::path& input : {request.scans, request.ap_list, request.ap_table, request.map}) {
+    if (!input.empty()) writer.RecordInputFile(input);
+  }
+  StoreFloor(writer, request.floor, map, log.aps);
+  Survey survey;
+  survey.floor = request.floor;
+  survey.day = request.day;
+  survey.method = request.method;
+  survey.duration_s = log.scans.back().t_s - log.scans.front().t_s;
+  std::size_t readings = 0;
+  for (const Scan& scan : log.scans) readings += scan.readings.size();
+  survey.scans = std::move(log.scans);
+  writer.database().WriteSurvey(survey);
+
+  Metrics& metrics = writer.metrics();
+  const std::string prefix = "import." + request.floor;
+  std::size_t dual = 0;
+  for (const AccessPoint& ap : log.aps.aps()) dual += ap.IsDualBand() ? 1 : 0;
+  metrics.Set(prefix + ".scans", static_cast<double>(survey.scans.size()));
+  metrics.Set(prefix + ".readings", static_cast<double>(readings));
+  metrics.Set(prefix + ".readings_lost", static_cast<double>(log.readings_lost));
+  metrics.Set(prefix + ".aps", static_cast<double>(log.aps.size()));
+  metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
+  metrics.Set(prefix + ".duration_min", survey.duration_s / 60.0);
+  if (!map.empty()) MapMetrics(metrics, "floor." + request.floor, map);
+  metrics.Set("compute.total_s", total.Seconds());
+  writer.RecordTiming("total", total.Seconds());
+  writer.Commit();
+  return out_dir;
+}
+
+std::string DescribeRun(const fs::path& run_dir) {
+  const RunFolder run(run_dir);
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  const auto& manifest = run.manifest;
+  out << "run        " << fs::absolute(run_dir).string() << "\n";
+  if (manifest.contains("program")) {
+    out << "program    auf " << manifest["program"].value("version", "?") << " ("
+        << manifest["program"].value("git", "?") << ")\n";
+  }
+  out << "job        " << manifest.value("job", "?") << "\n";
+  if (manifest.contains("seed")) out << "seed       " << manifest["seed"].dump() << "\n";
+  if (manifest.contains("scenario")) {
+    out << "scenario   " << manifest["scenario"].value("name", "?") << "\n";
+  }
+  out << "schema     " << run.database->schema_version() << "\n\nfloors\n";
+  for (const StoredFloor& floor : run.database->ReadFloors()) {
+    std::size_t dual = 0;
+    for (const AccessPoint& ap : floor.aps.aps()) dual += ap.IsDualBand() ? 1 : 0;
+    out << "  " << std::left << std::setw(8) << floor.name << std::right;
+    if (floor.map.empty()) {
+      out << "  no map";
+    } else {
+      out << "  map " << floor.map.width_cells() << " x " << floor.map.height_cells()
+          << " cells at " << floor.map.resolution_m() << " m (" << floor.map.width_m() << " x "
+          << floor.map.height_m() << " m)";
+    }
+    out << ", " << floor.aps.size() << " APs (" << dual << " dual-band)\n";
+  }
+  const auto surveys = run.database->ReadSurveys();
+  out << "\nsurveys" << (surveys.empty() ? "    none yet\n" : "\n");
+  for (const Survey& survey : surveys) {
+    std::size_t lost = 0, readings = 0;
+    for (const Scan& scan : survey.scans) {
+      for (const Reading& r : scan.readings) {
+        ++readings;
+        lost += r.rssi_dbm ? 0 : 1;
+      }
+    }
+    out << "  " << survey.floor << " day " << survey.day << " " << SurveyMethodName(survey.method)
+        << ": " << survey.scans.size() << " scans, " << readings << " readings (" << lost
+        << " lost), " << survey.duration_s / 60.0 << " min\n";
+  }
+  out << "\ntables\n";
+  for (const auto& [table, count] : run.database->TableCounts()) {
+    out << "  " << std::left << std::setw(14) << table << std::right << " " << count << " rows\n";
+  }
+  out << "\nmetrics (" << run.metrics.values().size() << ")\n";
+  out << std::setprecision(4) << std::defaultfloat;
+  for (const auto& [key, value] : run.metrics.values()) {
+    out << "  " << std::left << std::setw(40) << key << std::right << " " << value << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace auf::gui

@@ -1,0 +1,31 @@
+# Test helpers (never part of a public include tree).
+add_library(auf_test_support STATIC support/test_support.cpp)
+target_include_directories(auf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auf_test_support PUBLIC auf_core GTest::gtest)
+target_compile_definitions(auf_test_support PUBLIC
+  AUF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AUF_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+
+auf_add_test_suite(core
+  SOURCES core/error_rng_test.cpp core/types_test.cpp core/map_io_test.cpp
+          core/scan_logs_test.cpp core/auf_wide_csv_test.cpp core/scenario_yaml_test.cpp
+          core/run_store_test.cpp
+  LIBS auf_core)
+auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp LIBS auf_robot)
+auf_add_test_suite(render SOURCES render/image_test.cpp LIBS auf_render)
+auf_add_test_suite(reports SOURCES reports/html_test.cpp LIBS auf_reports)
+auf_add_test_suite(gui
+  SOURCES gui-headless/pipeline_test.cpp
+  LIBS auf_app
+  LABELS e2e)
+target_compile_definitions(auf_gui_tests PRIVATE AUF_CLI_PATH="$<TARGET_FILE:auf>")
+add_dependencies(auf_gui_tests auf)
+
+# Architecture: module include directions (STYLE.md §1).
+add_test(NAME arch.module_dependencies
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/arch/check_includes.cmake)
+set_tests_properties(arch.module_dependencies PROPERTIES LABELS unit)
+
+# Benchmarks: built, never run as tests.
+add_executable(auf_bench_io bench/io_bench.cpp)
+target_link_libraries(auf_bench_io PRIVATE auf_core auf_robot benchmark::benchmark)

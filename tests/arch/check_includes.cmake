@@ -1,0 +1,45 @@
+# Fails when a module includes a header of a module it must not depend on (STYLE.md §1):
+#   core -> nothing else;  robot -> core;  render -> core types only;  reports -> core, render.
+# Run as: cmake -DSOURCE_DIR=<repo> -P check_includes.cmake
+set(rules
+  "core|auf/(robot|render|reports|gui)/"
+  "robot|auf/(render|reports|gui)/"
+  "render|auf/(robot|reports|gui)/|auf/core/(io|store|logging|scenario)"
+  "reports|auf/(robot|gui)/")
+set(violations "")
+foreach(rule IN LISTS rules)
+  string(REPLACE "|" ";" parts "${rule}")
+  list(GET parts 0 module)
+  list(REMOVE_AT parts 0)
+  list(JOIN parts "|" forbidden)
+  file(GLOB_RECURSE sources "${SOURCE_DIR}/${module}/*.hpp" "${SOURCE_DIR}/${module}/*.cpp")
+  foreach(source IN LISTS sources)
+    file(STRINGS "${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]auf/")
+    foreach(line IN LISTS includes)
+      if(line MATCHES "${forbidden}")
+        string(APPEND violations "  ${source}: ${line}\n")
+      endif()
+    endforeach()
+  endforeach()
+  # core must not include third-party drawing or robot libraries at all.
+endforeach()
+file(GLOB_RECURSE core_sources "${SOURCE_DIR}/core/*.hpp" "${SOURCE_DIR}/core/*.cpp")
+foreach(source IN LISTS core_sources)
+  file(STRINGS "${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<](cairo|GL/|pcl/|CGAL/|opencv2/(imgproc|highgui))")
+  foreach(line IN LISTS includes)
+    string(APPEND violations "  ${source}: ${line}\n")
+  endforeach()
+endforeach()
+file(GLOB_RECURSE type_headers "${SOURCE_DIR}/core/include/auf/core/types/*.hpp")
+foreach(source IN LISTS type_headers)
+  file(STRINGS "${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]")
+  foreach(line IN LISTS includes)
+    if(NOT line MATCHES "<(Eigen/|[a-z_]+>)|\"auf/core/types/")
+      string(APPEND violations "  ${source}: ${line} (core types may include Eigen and the standard library only)\n")
+    endif()
+  endforeach()
+endforeach()
+if(violations)
+  message(FATAL_ERROR "Module dependency violations:\n${violations}")
+endif()
+message(STATUS "module dependencies: ok")

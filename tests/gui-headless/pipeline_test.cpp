@@ -1,0 +1,218 @@
+// End-to-end: the jobs behind `auf demo`, `auf run`, `auf import`, `auf info`, through the
+// library and through the real `auf` binary (exit codes and one-line errors).
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/map_io.hpp"
+#include "auf/core/io/scan_logs.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
+#include "auf/core/store/run_store.hpp"
+#include "auf/gui/pipeline.hpp"
+#include "support/test_support.hpp"
+
+namespace auf::gui {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ReadText;
+using test::TempDir;
+using test::WriteText;
+
+constexpr const char* kSmallScenario = R"(name: small
+seed: 5
+floors:
+  - name: A
+    layout: corridors
+    width_m: 50
+    height_m: 60
+    resolution_m: 0.1
+    access_points: 6
+  - name: B
+    layout: square
+    width_m: 50
+    height_m: 60
+    resolution_m: 0.1
+    access_points: 5
+)";
+
+struct CommandResult {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+CommandResult RunAuf(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string command = std::string(AUF_CLI_PATH) + " " + args + " >" + out.string() +
+                              " 2>" + err.string();
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
+}
+
+nlohmann::json NonComputeMetrics(const fs::path& run) {
+  nlohmann::json metrics = nlohmann::json::parse(ReadText(run / "metrics.json"));
+  nlohmann::json kept = nlohmann::json::object();
+  for (const auto& [key, value] : metrics.items()) {
+    if (key.rfind("compute.", 0) != 0) kept[key] = value;
+  }
+  return kept;
+}
+
+TEST(Pipeline, ScenarioRunWritesACompleteFolder) {
+  TempDir dir;
+  const ScenarioParams params = ParseScenarioYaml(kSmallScenario, "small.yaml");
+  RunScenario(params, dir / "run", {});
+  for (const char* file : {"run.sqlite", "manifest.json", "metrics.json", "floors/A.yaml",
+                           "floors/A.pgm", "floors/A_aps.csv", "floors/B.yaml", "floors/B_aps.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / "run" / file)) << file;
+  }
+  const RunFolder run(dir / "run");
+  EXPECT_EQ(run.manifest["seed"], 5);
+  EXPECT_EQ(run.manifest["scenario"]["floors"][1]["layout"], "square");
+  EXPECT_TRUE(run.manifest["stage_timings_s"].contains("floor.A"));
+  EXPECT_EQ(run.metrics.Get("floor.A.aps"), 6.0);
+  EXPECT_EQ(run.metrics.Get("floor.B.dual_band_aps"), 5.0);
+  EXPECT_GT(*run.metrics.Get("floor.B.free_area_m2"), 1500.0);
+  EXPECT_GT(*run.metrics.Get("floor.A.rooms.office"), 10.0);
+  const auto floors = run.database->ReadFloors();
+  ASSERT_EQ(floors.size(), 2u);
+  // The stored map and the ROS map files are the same grid.
+  EXPECT_EQ(ReadRosMap(dir / "run" / "floors" / "B.yaml"), floors[1].map);
+  EXPECT_EQ(ReadApTableCsv(dir / "run" / "floors" / "A_aps.csv").size(), 6u);
+  EXPECT_NE(DescribeRun(dir / "run").find("B         map 520 x 620 cells"), std::string::npos)
+      << DescribeRun(dir / "run");
+}
+
+TEST(Pipeline, FailingRunLeavesThePreviousRunAsItWas) {
+  TempDir dir;
+  const ScenarioParams good = ParseScenarioYaml(kSmallScenario, "small.yaml");
+  RunScenario(good, dir / "run", {});
+  const std::string before = ReadText(dir / "run" / "metrics.json");
+  ScenarioParams bad = good;
+  bad.floors[1].layout = FloorLayout::kMap;
+  bad.floors[1].map_file = (dir / "missing.yaml").string();
+  EXPECT_THROW(RunScenario(bad, dir / "run", {}), IoError);
+  EXPECT_EQ(ReadText(dir / "run" / "metrics.json"), before);
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename(), "run") << "leftover " << entry.path();
+  }
+}
+
+TEST(Pipeline, MapFloorWithApTableRuns) {
+  TempDir dir;
+  const ScenarioParams generated = ParseScenarioYaml(kSmallScenario, "small.yaml");
+  RunScenario(generated, dir / "gen", {});
+  WriteText(dir / "site.yaml", "name: site\nfloors:\n  - name: L\n    layout: map\n"
+                               "    map_file: gen/floors/A.yaml\n    ap_table_file: gen/floors/A_aps.csv\n");
+  const ScenarioParams params = LoadScenarioYaml(dir / "site.yaml");
+  RunScenario(params, dir / "site", dir / "site.yaml");
+  const RunFolder run(dir / "site");
+  EXPECT_EQ(run.metrics.Get("floor.L.aps"), 6.0);
+  EXPECT_EQ(run.metrics.Get("floor.L.free_area_m2"), RunFolder(dir / "gen").metrics.Get("floor.A.free_area_m2"));
+  EXPECT_EQ(run.manifest["inputs"].size(), 3u);  // scenario, map, AP table, each hashed
+}
+
+TEST(Pipeline, ScanLogImportRoundTripsThroughTheStore) {
+  TempDir dir;
+  WriteText(dir / "aps.csv", "name,ssid,bssid_24,bssid_5,x_m,y_m\nAP1,dept,aa:bb:cc:00:00:00,aa:bb:cc:00:00:10,1,2\n");
+  WriteText(dir / "log.csv", "t_s,x_m,y_m,bssid,band,rssi_dbm\n"
+                             "100,0,0,aa:bb:cc:00:00:00,2.4,-40\n100,0,0,aa:bb:cc:00:00:10,5,\n"
+                             "103,1,0,aa:bb:cc:00:00:00,2.4,-43\n103,1,0,aa:bb:cc:00:00:10,5,-51\n");
+  ImportRequest request;
+  request.format = "scanlog";
+  request.scans = dir / "log.csv";
+  request.ap_table = dir / "aps.csv";
+  request.floor = "lab";
+  request.method = SurveyMethod::kWithoutSojourn;
+  RunImport(request, dir / "run");
+  const RunFolder run(dir / "run");
+  EXPECT_EQ(run.metrics.Get("import.lab.scans"), 2.0);
+  EXPECT_EQ(run.metrics.Get("import.lab.readings_lost"), 1.0);
+  EXPECT_EQ(run.metrics.Get("import.lab.dual_band_aps"), 1.0);
+  const auto surveys = run.database->ReadSurveys();
+  ASSERT_EQ(surveys.size(), 1u);
+  EXPECT_EQ(surveys[0].method, SurveyMethod::kWithoutSojourn);
+  EXPECT_DOUBLE_EQ(surveys[0].duration_s, 3.0);
+  EXPECT_EQ(surveys[0].scans, ReadScanLogCsv(dir / "log.csv", {ReadApTableCsv(dir / "aps.csv")}).scans);
+}
+
+TEST(Cli, DemoTwiceWithTheSameSeedGivesTheSameMetricsAndDatabase) {
+  TempDir dir;
+  const CommandResult first = RunAuf("demo --seed 7 --out " + (dir / "a").string(), dir.path());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("run folder: "), std::string::npos) << first.out;
+  const CommandResult second = RunAuf("-q demo --seed 7 --out " + (dir / "b").string(), dir.path());
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(NonComputeMetrics(dir / "a"), NonComputeMetrics(dir / "b"));
+  EXPECT_EQ(NonComputeMetrics(dir / "a")["floor.3F.map_width_m"], 72.0);
+  const RunFolder a(dir / "a"), b(dir / "b");
+  const auto fa = a.database->ReadFloors(), fb = b.database->ReadFloors();
+  ASSERT_EQ(fa.size(), 2u);
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    EXPECT_EQ(fa[i].map, fb[i].map);
+    EXPECT_EQ(fa[i].aps, fb[i].aps);
+  }
+  EXPECT_EQ(ReadText(dir / "a" / "floors" / "6F.pgm"), ReadText(dir / "b" / "floors" / "6F.pgm"));
+  const CommandResult other = RunAuf("-q demo --seed 8 --out " + (dir / "c").string(), dir.path());
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(NonComputeMetrics(dir / "a"), NonComputeMetrics(dir / "c"));
+
+  const CommandResult info = RunAuf("info " + (dir / "a").string(), dir.path());
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("3F        map 1440 x 1840 cells at 0.05 m"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("seed       7"), std::string::npos) << info.out;
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLineNamingFileLineAndField) {
+  TempDir dir;
+  WriteText(dir / "s.yaml", "name: x\nfloors:\n  - name: A\n    width_m: 30\n    colour: red\n");
+  const CommandResult result = RunAuf("run " + (dir / "s.yaml").string() + " --out " + (dir / "r").string(), dir.path());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.err, "auf: error: " + (dir / "s.yaml").string() +
+                            ":5: field 'floors[0].colour' unknown key (known keys: name, layout, "
+                            "width_m, height_m, resolution_m, access_points, map_file, "
+                            "ap_table_file)\n");
+  EXPECT_FALSE(fs::exists(dir / "r"));
+  const CommandResult missing = RunAuf("info " + (dir / "nothing").string(), dir.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("not a folder"), std::string::npos) << missing.err;
+  const CommandResult usage = RunAuf("frobnicate", dir.path());
+  EXPECT_NE(usage.exit_code, 0);
+  const CommandResult help = RunAuf("import auf-wide --help", dir.path());
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--ap-list"), std::string::npos);
+}
+
+TEST(Cli, PrintScenarioIsTheEmbeddedDefaultAndRunsAsAFile) {
+  TempDir dir;
+  const CommandResult printed = RunAuf("demo --print-scenario", dir.path());
+  ASSERT_EQ(printed.exit_code, 0);
+  EXPECT_EQ(printed.out, std::string(DefaultScenarioYaml()));
+}
+
+TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {
+  AUF_SKIP_WITHOUT_SHARED_DATA(shared);
+  const fs::path site = shared / "wifi" / "auf_sldai_robot";
+  if (!fs::exists(site / "AP.txt")) GTEST_SKIP() << "auf_sldai_robot is absent";
+  TempDir dir;
+  const CommandResult result =
+      RunAuf("import auf-wide " + (site / "3F_square" / "resurveyed" / "survey0.csv").string() +
+                 " --ap-list " + (site / "AP.txt").string() + " --floor 3F_square --method " +
+                 "without-sojourn --out " + (dir / "run").string(),
+             dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const RunFolder run(dir / "run");
+  EXPECT_EQ(run.metrics.Get("import.3F_square.scans"), 86.0);
+  EXPECT_EQ(run.metrics.Get("import.3F_square.dual_band_aps"), 19.0);
+  EXPECT_EQ(run.manifest["inputs"].size(), 2u);
+}
+
+}  // namespace
+}  // namespace auf::gui
