@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
   wide->add_option("--ap-list", request.ap_list, "AP list (2N BSSIDs in column order)")->required();
   add_common(wide);
 
+  auto* ros_map = import->add_subcommand("ros-map", "A ROS map_server map (YAML + PGM/PNG) alone");
+  ros_map->add_option("map", request.map, "Map YAML")->required()->check(CLI::ExistingFile);
+  ros_map->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
+  ros_map->add_option("--floor", request.floor, "Floor name")->capture_default_str();
+
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
   std::string info_run;
@@ -112,7 +117,7 @@ int main(int argc, char** argv) {
       bar.Finish();
       PrintFinished(folder);
     } else if (*import) {
-      request.format = *scanlog ? "scanlog" : "auf-wide";
+      request.format = *scanlog ? "scanlog" : *wide ? "auf-wide" : "ros-map";
       const auto parsed = auf::ParseSurveyMethod(method);
       if (!parsed) {
         throw auf::ConfigError("--method '" + method +

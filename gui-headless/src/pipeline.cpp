@@ -65,6 +65,22 @@ void FloorPlanMetrics(Metrics& metrics, const std::string& prefix, const FloorPl
   metrics.Set(prefix + ".doors", static_cast<double>(plan.doors.size()));
 }
 
+/// `auf import ros-map`: a run holding one floor's map and no survey yet.
+fs::path ImportMapOnly(const ImportRequest& request, const fs::path& out_dir) {
+  Stopwatch total;
+  const OccupancyGrid map = ReadRosMap(request.map);
+  RunWriter writer(out_dir);
+  writer.manifest()["job"] = "import";
+  writer.manifest()["import"] = {{"format", request.format}, {"floor", request.floor}};
+  writer.RecordInputFile(request.map);
+  StoreFloor(writer, request.floor, map, ApTable());
+  MapMetrics(writer.metrics(), "floor." + request.floor, map);
+  writer.metrics().Set("compute.total_s", total.Seconds());
+  writer.RecordTiming("total", total.Seconds());
+  writer.Commit();
+  return out_dir;
+}
+
 }  // namespace
 
 fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
@@ -133,6 +149,9 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
   }
   ScanLog log;
   hooks.Report("reading " + request.scans.string(), 0.0);
+  if (request.format == "ros-map") {
+    return ImportMapOnly(request, out_dir);
+  }
   if (request.format == "scanlog") {
     ScanLogReadOptions options;
     if (!request.ap_table.empty()) options.known_aps = ReadApTableCsv(request.ap_table);
@@ -141,7 +160,8 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
     if (request.ap_list.empty()) throw ConfigError("import auf-wide: --ap-list is required");
     log = ReadAufWideCsv(request.scans, request.ap_list);
   } else {
-    throw ConfigError("import: unknown format '" + request.format + "' (scanlog, auf-wide)");
+    throw ConfigError("import: unknown format '" + request.format +
+                      "' (scanlog, auf-wide, ros-map)");
   }
   OccupancyGrid map;
   if (!request.map.empty()) map = ReadRosMap(request.map);

@@ -190,11 +190,34 @@ TEST(Cli, BadInputExitsTwoWithOneLineNamingFileLineAndField) {
   EXPECT_NE(help.out.find("--ap-list"), std::string::npos);
 }
 
+TEST(Cli, RosMapImportStoresTheMapAlone) {
+  TempDir dir;
+  RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "gen", {});
+  const CommandResult result = RunAuf("import ros-map " + (dir / "gen" / "floors" / "A.yaml").string() +
+                                          " --floor lab --out " + (dir / "map").string(),
+                                      dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const RunFolder run(dir / "map");
+  const auto floors = run.database->ReadFloors();
+  ASSERT_EQ(floors.size(), 1u);
+  EXPECT_EQ(floors[0].name, "lab");
+  EXPECT_EQ(floors[0].map, RunFolder(dir / "gen").database->ReadFloors()[0].map);
+  EXPECT_EQ(run.metrics.Get("floor.lab.free_area_m2"),
+            RunFolder(dir / "gen").metrics.Get("floor.A.free_area_m2"));
+}
+
 TEST(Cli, PrintScenarioIsTheEmbeddedDefaultAndRunsAsAFile) {
   TempDir dir;
   const CommandResult printed = RunAuf("demo --print-scenario", dir.path());
   ASSERT_EQ(printed.exit_code, 0);
   EXPECT_EQ(printed.out, std::string(DefaultScenarioYaml()));
+  WriteText(dir / "default.yaml", printed.out);
+  const CommandResult from_file = RunAuf("-q run " + (dir / "default.yaml").string() + " --out " +
+                                             (dir / "file").string(), dir.path());
+  ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
+  const CommandResult demo = RunAuf("-q demo --out " + (dir / "demo").string(), dir.path());
+  ASSERT_EQ(demo.exit_code, 0) << demo.err;
+  EXPECT_EQ(NonComputeMetrics(dir / "file"), NonComputeMetrics(dir / "demo"));
 }
 
 TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {

@@ -23,11 +23,11 @@ std::filesystem::path RunScenario(const ScenarioParams& params, const std::files
 
 /// Input of `auf import`.
 struct ImportRequest {
-  std::string format;                      ///< "scanlog" or "auf-wide".
+  std::string format;                      ///< "scanlog", "auf-wide" or "ros-map".
   std::filesystem::path scans;             ///< The scan file.
   std::filesystem::path ap_list;           ///< auf-wide: the AP list (AP.txt).
   std::filesystem::path ap_table;          ///< scanlog: optional AP table CSV pairing BSSIDs.
-  std::filesystem::path map;               ///< Optional ROS map YAML of the floor.
+  std::filesystem::path map;               ///< ROS map YAML of the floor (required for ros-map).
   std::string floor = "F1";                ///< Floor name given to the import.
   int day = 0;                             ///< Survey day.
   SurveyMethod method = SurveyMethod::kUnspecified;
