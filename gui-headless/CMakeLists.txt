@@ -1,8 +1,10 @@
 # The composition root: pipeline jobs (auf_app) and the `auf` executable.
 add_library(auf_app
+  src/image_diff_command.cpp
   src/pipeline.cpp
 )
-target_include_directories(auf_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(auf_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(auf_app PUBLIC auf_core auf_robot auf_render auf_reports)
 auf_set_warnings(auf_app)
 

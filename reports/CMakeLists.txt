@@ -1,6 +1,8 @@
 # auf_reports: self-contained HTML/PNG reports arranging render outputs and core metrics.
 add_library(auf_reports
   src/html.cpp
+  src/image_diff_report.cpp
+  src/report.cpp
 )
 add_library(auf::reports ALIAS auf_reports)
 target_include_directories(auf_reports PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -12,8 +12,15 @@ auf_add_test_suite(core
           core/run_store_test.cpp
   LIBS auf_core)
 auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp LIBS auf_robot)
-auf_add_test_suite(render SOURCES render/image_test.cpp LIBS auf_render)
-auf_add_test_suite(reports SOURCES reports/html_test.cpp LIBS auf_reports)
+auf_add_test_suite(render
+  SOURCES render/image_test.cpp render/chart_test.cpp render/image_diff_test.cpp
+          render/map_view_test.cpp
+  LIBS auf_render)
+auf_add_test_suite(render_golden SOURCES render/golden_test.cpp LIBS auf_render LABELS golden)
+target_compile_definitions(auf_render_golden_tests PRIVATE
+  AUF_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  AUF_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
+auf_add_test_suite(reports SOURCES reports/html_test.cpp reports/report_test.cpp LIBS auf_reports)
 auf_add_test_suite(gui
   SOURCES gui-headless/pipeline_test.cpp
   LIBS auf_app

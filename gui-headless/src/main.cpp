@@ -11,6 +11,7 @@
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/logging.hpp"
 #include "auf/core/version.hpp"
+#include "auf/gui/image_diff_command.hpp"
 #include "auf/gui/pipeline.hpp"
 #include "progress_bar.hpp"
 
@@ -27,6 +28,7 @@ auf::ProgressHooks HooksFor(auf::gui::ProgressBar& bar) {
 
 void PrintFinished(const std::filesystem::path& run) {
   std::printf("run folder: %s\n", std::filesystem::absolute(run).string().c_str());
+  std::printf("report:     %s\n", std::filesystem::absolute(run / "report.html").string().c_str());
 }
 
 }  // namespace
@@ -86,6 +88,33 @@ int main(int argc, char** argv) {
   ros_map->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
   ros_map->add_option("--floor", request.floor, "Floor name")->capture_default_str();
 
+  // auf report
+  auto* report = app.add_subcommand("report", "Write the self-contained HTML report of a run folder");
+  std::string report_run, report_out;
+  report->add_option("run", report_run, "Run folder")->required();
+  report->add_option("--out", report_out, "HTML file to write (default RUN/report.html; figures/ beside it)");
+
+  // auf image-diff
+  auto* image_diff = app.add_subcommand(
+      "image-diff", "Compare PNGs perceptually (YIQ distance, anti-aliasing aware) for image-regression checks. "
+                    "Exit 0 within tolerance, 1 different, 2 unreadable or size mismatch");
+  auf::gui::ImageDiffRequest diff_request;
+  std::size_t max_diff_pixels = 0;
+  double max_diff_ratio = 0.0;
+  image_diff->add_option("expected", diff_request.expected, "Expected PNG, or folder of baseline PNGs")->required();
+  image_diff->add_option("actual", diff_request.actual, "Actual PNG, or folder of PNGs")->required();
+  image_diff->add_option("--threshold", diff_request.options.threshold, "Per-pixel colour distance threshold [0, 1]")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  auto* pixels_option = image_diff->add_option("--max-diff-pixels", max_diff_pixels, "Tolerated different pixels (default 0)");
+  auto* ratio_option = image_diff->add_option("--max-diff-ratio", max_diff_ratio, "Tolerated share of different pixels [0, 1]")
+      ->check(CLI::Range(0.0, 1.0));
+  pixels_option->excludes(ratio_option);
+  image_diff->add_flag("--count-anti-aliasing", diff_request.options.count_anti_aliasing,
+                       "Count anti-aliased pixels as differences");
+  image_diff->add_option("--diff", diff_request.diff,
+                         "File mode: diff PNG to write. Folder mode: HTML summary (default image-diff-report.html)");
+  image_diff->add_flag("--update", diff_request.update, "Folder mode: overwrite failing and new baselines with the actual PNGs");
+
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
   std::string info_run;
@@ -127,6 +156,13 @@ int main(int argc, char** argv) {
       const auto folder = auf::gui::RunImport(request, import_out, HooksFor(bar));
       bar.Finish();
       PrintFinished(folder);
+    } else if (*image_diff) {
+      if (*pixels_option) diff_request.max_diff_pixels = max_diff_pixels;
+      if (*ratio_option) diff_request.max_diff_ratio = max_diff_ratio;
+      return auf::gui::RunImageDiff(diff_request, std::cout, std::cerr);
+    } else if (*report) {
+      const auto html = auf::gui::ReportRun(report_run, report_out);
+      std::printf("report: %s\n", std::filesystem::absolute(html).string().c_str());
     } else if (*info) {
       std::cout << auf::gui::DescribeRun(info_run);
     }

@@ -16,6 +16,7 @@
 #include "auf/core/version.hpp"
 #include "auf/robot/world/ap_placement.hpp"
 #include "auf/robot/world/floor_generator.hpp"
+#include "auf/reports/report.hpp"
 
 namespace auf::gui {
 
@@ -65,6 +66,17 @@ void FloorPlanMetrics(Metrics& metrics, const std::string& prefix, const FloorPl
   metrics.Set(prefix + ".doors", static_cast<double>(plan.doors.size()));
 }
 
+/// Finalizes the run, writes its report into the staging folder and renames the folder into
+/// place: the report is part of the atomic run folder.
+void CommitWithReport(RunWriter& writer) {
+  writer.Finalize();
+  {
+    const RunFolder staged(writer.staging_dir());
+    reports::WriteRunReport(staged, writer.staging_dir() / "report.html");
+  }
+  writer.Commit();
+}
+
 /// `auf import ros-map`: a run holding one floor's map and no survey yet.
 fs::path ImportMapOnly(const ImportRequest& request, const fs::path& out_dir) {
   Stopwatch total;
@@ -77,7 +89,7 @@ fs::path ImportMapOnly(const ImportRequest& request, const fs::path& out_dir) {
   MapMetrics(writer.metrics(), "floor." + request.floor, map);
   writer.metrics().Set("compute.total_s", total.Seconds());
   writer.RecordTiming("total", total.Seconds());
-  writer.Commit();
+  CommitWithReport(writer);
   return out_dir;
 }
 
@@ -137,7 +149,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
   hooks.Report("writing run", 1.0);
   metrics.Set("compute.total_s", total.Seconds());
   writer.RecordTiming("total", total.Seconds());
-  writer.Commit();
+  CommitWithReport(writer);
   return out_dir;
 }
 
@@ -199,8 +211,15 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
   if (!map.empty()) MapMetrics(metrics, "floor." + request.floor, map);
   metrics.Set("compute.total_s", total.Seconds());
   writer.RecordTiming("total", total.Seconds());
-  writer.Commit();
+  CommitWithReport(writer);
   return out_dir;
+}
+
+fs::path ReportRun(const fs::path& run_dir, const fs::path& html_path) {
+  const RunFolder run(run_dir);
+  const fs::path out = html_path.empty() ? run_dir / "report.html" : html_path;
+  reports::WriteRunReport(run, out);
+  return out;
 }
 
 std::string DescribeRun(const fs::path& run_dir) {

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "auf/core/error.hpp"
+#include "canvas.hpp"
 
 namespace auf::render {
 
@@ -45,26 +46,9 @@ cairo_status_t ReadFromString(void* closure, unsigned char* data, unsigned int l
 
 std::string EncodePng(const Image& image) {
   AUF_CHECK(image.width_px >= 1 && image.height_px >= 1) << "empty image";
-  // cairo keeps premultiplied native-endian ARGB32.
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width_px, image.height_px),
-                     cairo_surface_destroy);
-  cairo_surface_flush(surface.get());
-  unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
-  for (int y = 0; y < image.height_px; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < image.width_px; ++x) {
-      const std::uint8_t* p = image.Pixel(x, y);
-      const std::uint32_t a = p[3];
-      const std::uint32_t r = (p[0] * a + 127) / 255, g = (p[1] * a + 127) / 255,
-                          b = (p[2] * a + 127) / 255;
-      row[x] = a << 24 | r << 16 | g << 8 | b;
-    }
-  }
-  cairo_surface_mark_dirty(surface.get());
+  SurfacePtr surface(detail::ImageToSurface(image), cairo_surface_destroy);
   std::string bytes;
-  if (cairo_surface_write_to_png_stream(surface.get(), AppendToString, &bytes) !=
-      CAIRO_STATUS_SUCCESS) {
+  if (cairo_surface_write_to_png_stream(surface.get(), AppendToString, &bytes) != CAIRO_STATUS_SUCCESS) {
     throw IoError("PNG encoding failed");
   }
   return bytes;
@@ -77,37 +61,10 @@ Image DecodePng(const std::string& bytes, const std::string& label) {
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
     throw InputError(label, 0, "", "not a readable PNG image");
   }
-  const int width = cairo_image_surface_get_width(surface.get());
-  const int height = cairo_image_surface_get_height(surface.get());
-  const cairo_format_t format = cairo_image_surface_get_format(surface.get());
-  if (width < 1 || height < 1) throw InputError(label, 0, "", "PNG image has no pixels");
-  Image image(width, height);
-  cairo_surface_flush(surface.get());
-  const unsigned char* data = cairo_image_surface_get_data(surface.get());
-  const int stride = cairo_image_surface_get_stride(surface.get());
-  for (int y = 0; y < height; ++y) {
-    const unsigned char* row = data + static_cast<std::ptrdiff_t>(y) * stride;
-    for (int x = 0; x < width; ++x) {
-      std::uint8_t* out = image.Pixel(x, y);
-      if (format == CAIRO_FORMAT_ARGB32 || format == CAIRO_FORMAT_RGB24) {
-        const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[x];
-        const std::uint32_t a = format == CAIRO_FORMAT_ARGB32 ? v >> 24 : 255;
-        auto unpremultiply = [a](std::uint32_t c) {
-          return static_cast<std::uint8_t>(a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
-        };
-        out[0] = unpremultiply(v >> 16 & 0xff);
-        out[1] = unpremultiply(v >> 8 & 0xff);
-        out[2] = unpremultiply(v & 0xff);
-        out[3] = static_cast<std::uint8_t>(a);
-      } else if (format == CAIRO_FORMAT_A8) {
-        out[0] = out[1] = out[2] = 0;
-        out[3] = row[x];
-      } else {
-        throw InputError(label, 0, "", "unsupported PNG pixel format");
-      }
-    }
+  if (cairo_image_surface_get_width(surface.get()) < 1 || cairo_image_surface_get_height(surface.get()) < 1) {
+    throw InputError(label, 0, "", "PNG image has no pixels");
   }
-  return image;
+  return detail::SurfaceToImage(surface.get(), label);
 }
 
 Image FromGray(const std::vector<std::uint8_t>& gray, int width_px, int height_px) {

@@ -15,6 +15,7 @@
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/gui/pipeline.hpp"
+#include "auf/render/image.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -218,6 +219,78 @@ TEST(Cli, PrintScenarioIsTheEmbeddedDefaultAndRunsAsAFile) {
   const CommandResult demo = RunAuf("-q demo --out " + (dir / "demo").string(), dir.path());
   ASSERT_EQ(demo.exit_code, 0) << demo.err;
   EXPECT_EQ(NonComputeMetrics(dir / "file"), NonComputeMetrics(dir / "demo"));
+}
+
+TEST(Cli, DemoWritesItsReportInsideTheRunFolder) {
+  TempDir dir;
+  const CommandResult result = RunAuf("-q demo --out " + (dir / "run").string(), dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("report:     " + (dir / "run" / "report.html").string()), std::string::npos) << result.out;
+  EXPECT_TRUE(fs::exists(dir / "run" / "figures" / "floor-plan-3F.png"));
+  const std::string html = ReadText(dir / "run" / "report.html");
+  EXPECT_NE(html.find("id=\"fig-floor-plan\""), std::string::npos);
+  // The report is built before the staging folder is renamed, yet names the final folder.
+  EXPECT_NE(html.find("<th>run folder</th><td><code>run</code></td>"), std::string::npos);
+  EXPECT_EQ(html.find("staging"), std::string::npos);
+  // `auf report` rewrites it to another place with the same figures.
+  const CommandResult again = RunAuf("report " + (dir / "run").string() + " --out " + (dir / "copy" / "r.html").string(), dir.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(ReadText(dir / "copy" / "figures" / "floor-plan-6F.png"), ReadText(dir / "run" / "figures" / "floor-plan-6F.png"));
+}
+
+TEST(Cli, ImageDiffExitCodes) {
+  TempDir dir;
+  const CommandResult a = RunAuf("-q demo --seed 1 --out " + (dir / "a").string(), dir.path());
+  const CommandResult b = RunAuf("-q demo --seed 2 --out " + (dir / "b").string(), dir.path());
+  ASSERT_EQ(a.exit_code + b.exit_code, 0);
+  const std::string a3 = (dir / "a" / "figures" / "floor-plan-3F.png").string();
+  const std::string b3 = (dir / "b" / "figures" / "floor-plan-3F.png").string();
+  const CommandResult same = RunAuf("image-diff " + a3 + " " + a3, dir.path());
+  EXPECT_EQ(same.exit_code, 0);
+  EXPECT_NE(same.out.find("same: 0 of"), std::string::npos) << same.out;
+  const CommandResult different = RunAuf("image-diff " + a3 + " " + b3 + " --diff " + (dir / "d.png").string(), dir.path());
+  EXPECT_EQ(different.exit_code, 1);
+  EXPECT_NE(different.out.find("pixels different"), std::string::npos) << different.out;
+  EXPECT_TRUE(fs::exists(dir / "d.png"));
+  const CommandResult tolerated = RunAuf("image-diff " + a3 + " " + b3 + " --max-diff-ratio 0.5", dir.path());
+  EXPECT_EQ(tolerated.exit_code, 0) << tolerated.out;
+  WriteText(dir / "small.png", render::EncodePng(render::Image(10, 10)));
+  const CommandResult mismatch = RunAuf("image-diff " + a3 + " " + (dir / "small.png").string(), dir.path());
+  EXPECT_EQ(mismatch.exit_code, 2);
+  EXPECT_NE(mismatch.err.find("size mismatch"), std::string::npos) << mismatch.err;
+  WriteText(dir / "broken.png", "not a png");
+  const CommandResult unreadable = RunAuf("image-diff " + a3 + " " + (dir / "broken.png").string(), dir.path());
+  EXPECT_EQ(unreadable.exit_code, 2);
+  EXPECT_NE(unreadable.err.find("broken.png: not a readable PNG"), std::string::npos) << unreadable.err;
+  const CommandResult missing = RunAuf("image-diff " + a3 + " " + (dir / "nothing.png").string(), dir.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  const CommandResult both = RunAuf("image-diff " + a3 + " " + b3 + " --max-diff-pixels 3 --max-diff-ratio 0.1", dir.path());
+  EXPECT_NE(both.exit_code, 0);  // mutually exclusive options
+}
+
+TEST(Cli, ImageDiffFolderModeSummaryAndUpdate) {
+  TempDir dir;
+  ASSERT_EQ(RunAuf("-q demo --seed 1 --out " + (dir / "a").string(), dir.path()).exit_code, 0);
+  ASSERT_EQ(RunAuf("-q demo --seed 2 --out " + (dir / "b").string(), dir.path()).exit_code, 0);
+  fs::copy(dir / "a" / "figures", dir / "expected", fs::copy_options::recursive);
+  fs::copy(dir / "b" / "figures", dir / "actual", fs::copy_options::recursive);
+  fs::copy_file(dir / "actual" / "floor-plan-3F.png", dir / "actual" / "extra.png");
+  const std::string folders = (dir / "expected").string() + " " + (dir / "actual").string();
+  const CommandResult failing = RunAuf("image-diff " + folders + " --diff " + (dir / "summary.html").string(), dir.path());
+  EXPECT_EQ(failing.exit_code, 1);
+  EXPECT_NE(failing.out.find("new: extra.png"), std::string::npos) << failing.out;
+  EXPECT_NE(failing.out.find("different: floor-plan-6F.png"), std::string::npos) << failing.out;
+  const std::string summary = ReadText(dir / "summary.html");
+  EXPECT_NE(summary.find("3 image(s), 3 failure(s)"), std::string::npos);
+  EXPECT_NE(summary.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(summary.find("http"), std::string::npos);
+  // Baselines are untouched without --update, replaced with it.
+  EXPECT_EQ(ReadText(dir / "expected" / "floor-plan-6F.png"), ReadText(dir / "a" / "figures" / "floor-plan-6F.png"));
+  const CommandResult update = RunAuf("image-diff " + folders + " --update --diff " + (dir / "s2.html").string(), dir.path());
+  EXPECT_EQ(update.exit_code, 0) << update.out;
+  EXPECT_EQ(ReadText(dir / "expected" / "floor-plan-6F.png"), ReadText(dir / "actual" / "floor-plan-6F.png"));
+  EXPECT_TRUE(fs::exists(dir / "expected" / "extra.png"));
+  EXPECT_EQ(RunAuf("image-diff " + folders + " --diff " + (dir / "s3.html").string(), dir.path()).exit_code, 0);
 }
 
 TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {

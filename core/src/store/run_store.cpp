@@ -524,6 +524,7 @@ RunWriter::RunWriter(const fs::path& final_dir)
 RunWriter::~RunWriter() = default;
 
 void RunWriter::RecordTiming(const std::string& stage, double seconds) {
+  AUF_CHECK(!finalized_) << "RecordTiming after Finalize";
   timings_[stage] = seconds;
   database_->WriteTiming(stage, seconds);
 }
@@ -533,15 +534,22 @@ void RunWriter::RecordInputFile(const fs::path& path) {
                                         {"bytes", fs::file_size(path)}};
 }
 
-void RunWriter::Commit() {
+void RunWriter::Finalize() {
+  if (finalized_) return;
   database_->WriteMetrics(metrics_);
   database_->Commit();
   database_.reset();
   manifest_["program"] = {{"name", "auf"}, {"version", kVersion}, {"git", kGitDescribe}};
   manifest_["schema_version"] = kRunSchemaVersion;
+  manifest_["run_folder"] = staging_.final_path().filename().string();
   manifest_["stage_timings_s"] = timings_;
   WriteFileAtomically(staging_.path() / "metrics.json", metrics_.ToJson());
   WriteFileAtomically(staging_.path() / "manifest.json", manifest_.dump(2) + "\n");
+  finalized_ = true;
+}
+
+void RunWriter::Commit() {
+  Finalize();
   staging_.Commit();
 }
 

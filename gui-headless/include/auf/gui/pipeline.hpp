@@ -37,6 +37,11 @@ struct ImportRequest {
 std::filesystem::path RunImport(const ImportRequest& request, const std::filesystem::path& out_dir,
                                 const ProgressHooks& hooks = {});
 
+/// Writes the report of an existing run folder (default `RUN/report.html`, figures beside it).
+/// \returns the HTML path. \throws IoError, InputError.
+std::filesystem::path ReportRun(const std::filesystem::path& run_dir,
+                                const std::filesystem::path& html_path = {});
+
 /// A human-readable summary of a run folder (for `auf info`). \throws IoError, InputError.
 std::string DescribeRun(const std::filesystem::path& run_dir);
 

@@ -101,8 +101,11 @@ class RunWriter {
   /// Records a SHA-256 of an input file in the manifest. \throws IoError.
   void RecordInputFile(const std::filesystem::path& path);
 
-  /// Writes metrics.json and manifest.json, closes the database and renames the folder into
-  /// place. \throws IoError.
+  /// Writes metrics.json and manifest.json and closes the database; the staging folder is then a
+  /// complete run that RunFolder can open (e.g. to build its report) before Commit.
+  /// \throws IoError.
+  void Finalize();
+  /// Finalizes if needed and renames the folder into place. \throws IoError.
   void Commit();
 
  private:
@@ -111,6 +114,7 @@ class RunWriter {
   Metrics metrics_;
   nlohmann::json manifest_ = nlohmann::json::object();
   nlohmann::json timings_ = nlohmann::json::object();
+  bool finalized_ = false;
 };
 
 /// A finished run folder opened for reading. \throws IoError if it is not a run folder.
