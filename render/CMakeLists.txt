@@ -4,6 +4,7 @@ add_library(auf_render
   src/chart.cpp
   src/color.cpp
   src/image.cpp
+  src/height_field.cpp
   src/image_diff.cpp
   src/map_view.cpp
   src/ticks.cpp

@@ -14,7 +14,7 @@ auf_add_test_suite(core
 auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp LIBS auf_robot)
 auf_add_test_suite(render
   SOURCES render/image_test.cpp render/chart_test.cpp render/image_diff_test.cpp
-          render/map_view_test.cpp
+          render/map_view_test.cpp render/height_field_test.cpp
   LIBS auf_render)
 auf_add_test_suite(render_golden SOURCES render/golden_test.cpp LIBS auf_render LABELS golden)
 target_compile_definitions(auf_render_golden_tests PRIVATE

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "auf/render/ticks.hpp"
 
 namespace auf::render::detail {
 
@@ -161,6 +162,25 @@ void Canvas::DrawImage(const Image& image, double x, double y) {
   cairo_paint(cr_);
   cairo_restore(cr_);
   cairo_surface_destroy(source);
+}
+
+void DrawColorBar(Canvas& canvas, double x, double y, double width, double height,
+                  const ColorMap& colormap, double lo, double hi, const std::string& label) {
+  constexpr Rgba kInk{34, 34, 34, 255};
+  for (int i = 0; i < static_cast<int>(height); ++i) {
+    canvas.FillRect(x, y + i, width, 1.0, colormap.At(1.0 - (i + 0.5) / height));
+  }
+  canvas.StrokeRect(x - 0.5, y - 0.5, width + 1, height + 1, kInk, 1.0);
+  const Ticks ticks = FixedTicks(lo, hi, 5);
+  canvas.SetFont(12);
+  for (double v : ticks.values) {
+    const double ty = std::round(y + (1.0 - (v - lo) / (hi - lo)) * height) + 0.5;
+    canvas.Line(x + width, ty, x + width + 4, ty, kInk, 1.0);
+    canvas.SetColor(kInk);
+    canvas.Text(x + width + 7, ty, FormatTick(v, ticks.step), HAlign::kLeft, VAlign::kMiddle);
+  }
+  canvas.SetFont(13);
+  canvas.Text(x + width + 62, y + height / 2, label, HAlign::kCenter, VAlign::kTop, M_PI / 2);
 }
 
 cairo_surface_t* ImageToSurface(const Image& image) {

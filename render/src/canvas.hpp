@@ -58,6 +58,10 @@ class Canvas {
   bool svg_ = false;
 };
 
+/// A vertical colour bar at (x, y) of the given size with ticks and a rotated label on its right.
+void DrawColorBar(Canvas& canvas, double x, double y, double width, double height,
+                  const ColorMap& colormap, double lo, double hi, const std::string& label);
+
 /// Converts an image surface (ARGB32, RGB24 or A8, premultiplied) into a straight-alpha Image.
 /// \throws InputError naming `label` for other formats.
 Image SurfaceToImage(cairo_surface_t* surface, const std::string& label = "image");

@@ -276,23 +276,9 @@ Image RenderMapView(const MapViewSpec& spec) {
   double panel_y = top;
   const double panel_x = left + raster_w + 22;
   if (spec.field) {
-    const double bar_h = std::min(300.0, raster_h * 0.6), bar_w = 18;
-    const ColorMap colormap(spec.field->colormap);
-    for (int i = 0; i < static_cast<int>(bar_h); ++i) {
-      const double t = 1.0 - (i + 0.5) / bar_h;
-      canvas.FillRect(panel_x, panel_y + i, bar_w, 1.0, colormap.At(t));
-    }
-    canvas.StrokeRect(panel_x - 0.5, panel_y - 0.5, bar_w + 1, bar_h + 1, kInk, 1.0);
-    const Ticks ct = FixedTicks(spec.field->lo, spec.field->hi, 5);
-    canvas.SetFont(12);
-    for (double v : ct.values) {
-      const double y = std::round(panel_y + (1.0 - (v - spec.field->lo) / (spec.field->hi - spec.field->lo)) * bar_h) + 0.5;
-      canvas.Line(panel_x + bar_w, y, panel_x + bar_w + 4, y, kInk, 1.0);
-      canvas.SetColor(kInk);
-      canvas.Text(panel_x + bar_w + 7, y, FormatTick(v, ct.step), HAlign::kLeft, VAlign::kMiddle);
-    }
-    canvas.SetFont(13);
-    canvas.Text(panel_x + bar_w + 62, panel_y + bar_h / 2, spec.field->label, HAlign::kCenter, VAlign::kTop, M_PI / 2);
+    const double bar_h = std::min(300.0, raster_h * 0.6);
+    detail::DrawColorBar(canvas, panel_x, panel_y, 18, bar_h, ColorMap(spec.field->colormap),
+                         spec.field->lo, spec.field->hi, spec.field->label);
     panel_y += bar_h + 28;
   }
   if (legend_below) panel_y = top + raster_h + 60;

@@ -13,6 +13,7 @@
 
 #include "auf/core/rng.hpp"
 #include "auf/render/chart.hpp"
+#include "auf/render/height_field.hpp"
 #include "auf/render/image_diff.hpp"
 #include "auf/render/map_view.hpp"
 
@@ -181,6 +182,30 @@ TEST(Golden, MapOverlay) {
   spec.paths = {path};
   spec.points = {ap};
   ExpectMatchesGolden("map_overlay", RenderMapView(spec));
+}
+
+TEST(Golden, HeightField3d) {
+  OccupancyGrid map(240, 160, 0.1, {}, OccupancyGrid::kFree);
+  for (int c = 0; c < 240; ++c) {
+    for (int r : {0, 1, 158, 159, 80}) map.at({c, r}) = OccupancyGrid::kOccupied;
+  }
+  ScalarField field;
+  field.geometry = GridGeometry{30, 20, 0.8, Point2d(0, 0)};
+  for (int r = 0; r < 20; ++r) {
+    for (int c = 0; c < 30; ++c) {
+      const double d = (field.geometry.CellCenter({c, r}) - Point2d(8, 9)).norm();
+      field.values.push_back(-35.0 - 24.0 * std::log10(std::max(1.0, d)));
+    }
+  }
+  HeightFieldSpec spec;
+  spec.title = "GP mean, AP 1";
+  spec.height = &field;
+  spec.floor_map = &map;
+  spec.vertical_extent_m = 10.0;
+  spec.width_px = 640;
+  spec.height_px = 440;
+  spec.markers = {{Point2d(8, 9), -35.0}, {Point2d(16, 4), -62.0}};
+  ExpectMatchesGolden("height_field_3d", RenderHeightField(spec));
 }
 
 TEST(Golden, Table) {
