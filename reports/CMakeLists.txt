@@ -1,5 +1,6 @@
 # auf_reports: self-contained HTML/PNG reports arranging render outputs and core metrics.
 add_library(auf_reports
+  src/compare.cpp
   src/html.cpp
   src/image_diff_report.cpp
   src/report.cpp

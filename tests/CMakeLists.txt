@@ -20,7 +20,7 @@ auf_add_test_suite(render_golden SOURCES render/golden_test.cpp LIBS auf_render 
 target_compile_definitions(auf_render_golden_tests PRIVATE
   AUF_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   AUF_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
-auf_add_test_suite(reports SOURCES reports/html_test.cpp reports/report_test.cpp LIBS auf_reports)
+auf_add_test_suite(reports SOURCES reports/html_test.cpp reports/report_test.cpp reports/compare_test.cpp LIBS auf_reports)
 auf_add_test_suite(gui
   SOURCES gui-headless/pipeline_test.cpp
   LIBS auf_app

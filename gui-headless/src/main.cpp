@@ -94,6 +94,14 @@ int main(int argc, char** argv) {
   report->add_option("run", report_run, "Run folder")->required();
   report->add_option("--out", report_out, "HTML file to write (default RUN/report.html; figures/ beside it)");
 
+  // auf compare
+  auto* compare = app.add_subcommand("compare", "Compare run folders side by side on one self-contained page");
+  std::vector<std::string> compare_runs;
+  std::string compare_out;
+  compare->add_option("runs", compare_runs, "Two or more run folders; the first is the reference")
+      ->required()->expected(2, -1);
+  compare->add_option("--out", compare_out, "Folder for compare.html and compare_metrics.csv")->required();
+
   // auf image-diff
   auto* image_diff = app.add_subcommand(
       "image-diff", "Compare PNGs perceptually (YIQ distance, anti-aliasing aware) for image-regression checks. "
@@ -156,6 +164,10 @@ int main(int argc, char** argv) {
       const auto folder = auf::gui::RunImport(request, import_out, HooksFor(bar));
       bar.Finish();
       PrintFinished(folder);
+    } else if (*compare) {
+      const std::vector<std::filesystem::path> dirs(compare_runs.begin(), compare_runs.end());
+      const auto html = auf::gui::CompareRunFolders(dirs, compare_out);
+      std::printf("comparison: %s\n", std::filesystem::absolute(html).string().c_str());
     } else if (*image_diff) {
       if (*pixels_option) diff_request.max_diff_pixels = max_diff_pixels;
       if (*ratio_option) diff_request.max_diff_ratio = max_diff_ratio;

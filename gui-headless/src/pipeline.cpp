@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "auf/core/error.hpp"
@@ -16,6 +17,7 @@
 #include "auf/core/version.hpp"
 #include "auf/robot/world/ap_placement.hpp"
 #include "auf/robot/world/floor_generator.hpp"
+#include "auf/reports/compare.hpp"
 #include "auf/reports/report.hpp"
 
 namespace auf::gui {
@@ -220,6 +222,23 @@ fs::path ReportRun(const fs::path& run_dir, const fs::path& html_path) {
   const fs::path out = html_path.empty() ? run_dir / "report.html" : html_path;
   reports::WriteRunReport(run, out);
   return out;
+}
+
+fs::path CompareRunFolders(const std::vector<fs::path>& run_dirs, const fs::path& out_dir) {
+  std::vector<std::unique_ptr<RunFolder>> folders;
+  std::vector<reports::ComparedRun> runs;
+  std::map<std::string, int> seen;
+  for (const fs::path& dir : run_dirs) {
+    folders.push_back(std::make_unique<RunFolder>(dir));
+    std::string label = fs::absolute(dir).lexically_normal().filename().string();
+    if (label.empty()) label = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+    if (const int n = seen[label]++; n > 0) label += "#" + std::to_string(n + 1);
+    runs.push_back({label, folders.back().get()});
+  }
+  const reports::Comparison comparison = reports::CompareRuns(runs);
+  WriteFileAtomically(out_dir / "compare.html", comparison.html);
+  WriteFileAtomically(out_dir / "compare_metrics.csv", comparison.metrics_csv);
+  return out_dir / "compare.html";
 }
 
 std::string DescribeRun(const fs::path& run_dir) {

@@ -187,6 +187,13 @@ Table ApTableOf(const StoredFloor& floor) {
 
 }  // namespace
 
+std::string FigureCaption(const std::string& id) {
+  for (const FigureInfo& f : kFigures) {
+    if (id == f.id) return f.caption;
+  }
+  return "";
+}
+
 const std::vector<std::string>& KnownFigureIds() {
   static const std::vector<std::string> ids = [] {
     std::vector<std::string> v;
@@ -214,6 +221,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
     }
     if (!panels.empty()) {
       blocks["floor-plan"] = FigureElement("floor-plan", kFigures[0].caption, panels);
+      report.panels_by_id["floor-plan"] = panels;
     }
   }
   {

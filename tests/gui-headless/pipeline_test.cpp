@@ -293,6 +293,26 @@ TEST(Cli, ImageDiffFolderModeSummaryAndUpdate) {
   EXPECT_EQ(RunAuf("image-diff " + folders + " --diff " + (dir / "s3.html").string(), dir.path()).exit_code, 0);
 }
 
+TEST(Cli, CompareWritesOnePageAndNeedsTwoRuns) {
+  TempDir dir;
+  ASSERT_EQ(RunAuf("-q demo --seed 1 --out " + (dir / "a").string(), dir.path()).exit_code, 0);
+  ASSERT_EQ(RunAuf("-q demo --seed 2 --out " + (dir / "b").string(), dir.path()).exit_code, 0);
+  const CommandResult result = RunAuf("compare " + (dir / "a").string() + " " + (dir / "b").string() + " " +
+                                          (dir / "a").string() + " --out " + (dir / "cmp").string(),
+                                      dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string html = ReadText(dir / "cmp" / "compare.html");
+  EXPECT_NE(html.find("auf compare: 3 runs"), std::string::npos);
+  EXPECT_NE(html.find("<th class=\"num\">a#2</th>"), std::string::npos);  // duplicate folder made unique
+  EXPECT_TRUE(fs::exists(dir / "cmp" / "compare_metrics.csv"));
+  const CommandResult one = RunAuf("compare " + (dir / "a").string() + " --out " + (dir / "x").string(), dir.path());
+  EXPECT_NE(one.exit_code, 0);
+  const CommandResult missing = RunAuf("compare " + (dir / "a").string() + " " + (dir / "nope").string() +
+                                           " --out " + (dir / "y").string(), dir.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("not a folder"), std::string::npos) << missing.err;
+}
+
 TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {
   AUF_SKIP_WITHOUT_SHARED_DATA(shared);
   const fs::path site = shared / "wifi" / "auf_sldai_robot";

@@ -42,6 +42,11 @@ std::filesystem::path RunImport(const ImportRequest& request, const std::filesys
 std::filesystem::path ReportRun(const std::filesystem::path& run_dir,
                                 const std::filesystem::path& html_path = {});
 
+/// `auf compare`: writes OUT_DIR/compare.html (self-contained) and OUT_DIR/compare_metrics.csv.
+/// \returns the HTML path. \throws ConfigError (fewer than two runs), IoError, InputError.
+std::filesystem::path CompareRunFolders(const std::vector<std::filesystem::path>& run_dirs,
+                                        const std::filesystem::path& out_dir);
+
 /// A human-readable summary of a run folder (for `auf info`). \throws IoError, InputError.
 std::string DescribeRun(const std::filesystem::path& run_dir);
 

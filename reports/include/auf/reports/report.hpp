@@ -16,11 +16,15 @@ namespace auf::reports {
 
 /// Every figure id a report knows, in the paper's order (without the "fig-" prefix).
 const std::vector<std::string>& KnownFigureIds();
+/// The caption of a known figure id (empty for an unknown id).
+std::string FigureCaption(const std::string& id);
 
 struct BuiltReport {
   std::string html;
   /// File name (e.g. "floor-plan-3F.png") -> PNG bytes; the HTML embeds the same images.
   std::map<std::string, std::string> figure_files;
+  /// Figure id -> its panels (label, PNG bytes), for side-by-side comparisons.
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> panels_by_id;
   /// Figure ids rendered from data, and those reported as not run.
   std::vector<std::string> rendered_ids, not_run_ids;
 };
