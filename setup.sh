@@ -61,7 +61,9 @@ case "$job" in
   test)
     install_packages
     if [ "${1:-}" = "--sanitize" ]; then
-      build build-asan -DAUF_SANITIZE=ON
+      # -Werror stays with the release build: sanitizer instrumentation makes GCC 12 emit
+      # false -Wmaybe-uninitialized warnings inside libstdc++ (<regex>); they are shown, not fatal.
+      build build-asan -DAUF_SANITIZE=ON -DAUF_WERROR=OFF
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
     else
