@@ -65,6 +65,7 @@ case "$job" in
       # false -Wmaybe-uninitialized warnings inside libstdc++ (<regex>); they are shown, not fatal.
       build build-asan -DAUF_SANITIZE=ON -DAUF_WERROR=OFF
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        LSAN_OPTIONS="suppressions=$PWD/tests/support/lsan.supp:print_suppressions=0" \
         ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
     else
       build build

@@ -3,6 +3,7 @@
 add_library(auf_robot
   src/radio/radio_world.cpp
   src/radio/scanner.cpp
+  src/radio/studies.cpp
   src/world/ap_placement.cpp
   src/world/floor_generator.cpp
 )

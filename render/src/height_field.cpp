@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <mutex>
+#include <vector>
 
 #include "auf/core/error.hpp"
 #include "auf/render/ticks.hpp"
@@ -51,12 +51,20 @@ Mat4 LookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
   return m;
 }
 
-// OSMesa keeps global state per context; serialise renders across threads.
-std::mutex g_gl_mutex;
-
-struct ContextDeleter {
-  void operator()(osmesa_context* context) const { OSMesaDestroyContext(context); }
+// One offscreen context and colour buffer for the whole process, reused by every 3-D figure:
+// creating a context per figure is slow, and Mesa keeps small per-bind allocations alive until
+// the process ends. Renders are serialised because the context is shared.
+struct GlTarget {
+  std::mutex mutex;
+  OSMesaContext context = nullptr;
+  std::vector<std::uint8_t> buffer;
+  int width = 0, height = 0;
 };
+
+GlTarget& Target() {
+  static GlTarget* target = new GlTarget();  // process lifetime, intentionally never freed
+  return *target;
+}
 
 void SetColor(const Rgba& c) { glColor4ub(c.r, c.g, c.b, c.a); }
 
@@ -105,12 +113,21 @@ Image RenderHeightField(const HeightFieldSpec& spec) {
   const double front_y = front_is_y0 ? y0 : y1, side_x = std::cos(spec.azimuth_rad) > 0 ? x1 : x0;
   const double axis_x = side_x == x1 ? x0 : x1;
 
-  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(gl_w) * gl_h * 4, 255);
+  GlTarget& target = Target();
+  std::lock_guard<std::mutex> lock(target.mutex);
+  if (!target.context) {
+    target.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (!target.context) throw Error("OSMesa: cannot create an offscreen OpenGL context");
+  }
+  // The buffer keeps its allocation while the size repeats, so Mesa reuses its framebuffer.
+  if (target.width != gl_w || target.height != gl_h) {
+    target.buffer.assign(static_cast<std::size_t>(gl_w) * gl_h * 4, 255);
+    target.width = gl_w;
+    target.height = gl_h;
+  }
+  std::vector<std::uint8_t>& buffer = target.buffer;
   {
-    std::lock_guard<std::mutex> lock(g_gl_mutex);
-    std::unique_ptr<osmesa_context, ContextDeleter> context(OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
-    if (!context) throw Error("OSMesa: cannot create an offscreen OpenGL context");
-    if (!OSMesaMakeCurrent(context.get(), buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h)) {
+    if (!OSMesaMakeCurrent(target.context, buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h)) {
       throw Error("OSMesa: cannot bind the offscreen buffer");
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 = top, like Image

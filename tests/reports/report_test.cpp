@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <regex>
 
 #include "auf/core/store/run_store.hpp"
 #include "auf/render/image.hpp"
@@ -69,17 +68,20 @@ TEST(Report, IsSelfContainedAndEveryEmbeddedImageDecodes) {
   const RunFolder run(SmallRun(dir));
   const BuiltReport report = BuildRunReport(run);
   // No external reference of any kind: every src/href is a data: URI or an in-page anchor.
-  const std::regex reference("(src|href)\\s*=\\s*\"([^\"]*)\"");
+  // (Scanned by hand: std::regex recurses per character and overflows on long base64 values.)
   int images = 0;
-  for (auto it = std::sregex_iterator(report.html.begin(), report.html.end(), reference);
-       it != std::sregex_iterator(); ++it) {
-    const std::string target = (*it)[2];
-    if ((*it)[1] == "href") {
-      EXPECT_EQ(target.front(), '#') << target;
-      continue;
+  for (const std::string attribute : {"src=\"", "href=\""}) {
+    for (std::size_t at = report.html.find(attribute); at != std::string::npos;
+         at = report.html.find(attribute, at + 1)) {
+      const std::size_t begin = at + attribute.size();
+      const std::string target = report.html.substr(begin, std::min<std::size_t>(40, report.html.find('"', begin) - begin));
+      if (attribute == "href=\"") {
+        EXPECT_EQ(target.front(), '#') << target;
+        continue;
+      }
+      EXPECT_EQ(target.rfind("data:image/png;base64,", 0), 0u) << target;
+      ++images;
     }
-    ASSERT_EQ(target.rfind("data:image/png;base64,", 0), 0u) << target.substr(0, 60);
-    ++images;
   }
   EXPECT_EQ(images, 1);
   for (const char* external : {"http:", "https:", "@import", "url(", "<script", "<link"}) {
