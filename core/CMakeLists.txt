@@ -17,6 +17,7 @@ auf_set_warnings(auf_core_types)
 add_library(auf_core
   src/io/atomic_file.cpp
   src/io/map_io.cpp
+  src/io/radio_study_json.cpp
   src/io/scan_logs.cpp
   src/io/scenario_yaml.cpp
   src/io/text_table.cpp

@@ -88,6 +88,17 @@ int main(int argc, char** argv) {
   ros_map->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
   ros_map->add_option("--floor", request.floor, "Floor name")->capture_default_str();
 
+  // auf study radio
+  auto* study = app.add_subcommand("study", "Run a study of the paper in the simulated world");
+  study->require_subcommand(1);
+  auto* study_radio = study->add_subcommand(
+      "radio", "The paper's radio studies: fixed locations, corridor traces, band difference, day shift, heatmaps");
+  std::string study_scenario, study_out;
+  std::optional<std::uint64_t> study_seed;
+  study_radio->add_option("--scenario", study_scenario, "Scenario YAML (default: the embedded scenario)");
+  study_radio->add_option("--seed", study_seed, "Override the scenario seed");
+  study_radio->add_option("--out", study_out, "Run folder to write (replaced atomically)")->required();
+
   // auf report
   auto* report = app.add_subcommand("report", "Write the self-contained HTML report of a run folder");
   std::string report_run, report_out;
@@ -172,6 +183,12 @@ int main(int argc, char** argv) {
       if (*pixels_option) diff_request.max_diff_pixels = max_diff_pixels;
       if (*ratio_option) diff_request.max_diff_ratio = max_diff_ratio;
       return auf::gui::RunImageDiff(diff_request, std::cout, std::cerr);
+    } else if (*study) {
+      auf::ScenarioParams params = study_scenario.empty() ? auf::DefaultScenario() : auf::LoadScenarioYaml(study_scenario);
+      if (study_seed) params.seed = *study_seed;
+      const auto folder = auf::gui::RunScenario(params, study_out, study_scenario, HooksFor(bar), {.radio_study = true});
+      bar.Finish();
+      PrintFinished(folder);
     } else if (*report) {
       const auto html = auf::gui::ReportRun(report_run, report_out);
       std::printf("report: %s\n", std::filesystem::absolute(html).string().c_str());

@@ -15,6 +15,8 @@
 #include "auf/core/store/run_store.hpp"
 #include "auf/core/types/floor_plan.hpp"
 #include "auf/core/version.hpp"
+#include "auf/core/io/radio_study_json.hpp"
+#include "auf/robot/radio/studies.hpp"
 #include "auf/robot/world/ap_placement.hpp"
 #include "auf/robot/world/floor_generator.hpp"
 #include "auf/reports/compare.hpp"
@@ -95,10 +97,35 @@ fs::path ImportMapOnly(const ImportRequest& request, const fs::path& out_dir) {
   return out_dir;
 }
 
+/// The radio.* metrics of the studies (issue 4's keys, plus supporting ones).
+void RadioStudyMetrics(Metrics& metrics, const RadioStudyResults& study) {
+  auto set = [&](const std::string& key, double value) {
+    if (std::isfinite(value)) metrics.Set(key, value);
+  };
+  set("radio.band_trace_r", study.corridor.correlation);
+  set("radio.loss_ratio_strong_24", study.loss_ratio_strong_24);
+  set("radio.loss_ratio_strong_5", study.loss_ratio_strong_5);
+  set("radio.both_lost_weak_share", study.both_lost_weak_share);
+  double r2 = 0;
+  int fits = 0;
+  for (const auto& fit : study.band_difference) {
+    if (std::isfinite(fit.fit_r2)) {
+      r2 += fit.fit_r2;
+      ++fits;
+    }
+  }
+  if (fits > 0) set("radio.diff_fit_r2", r2 / fits);
+  set("radio.day_shift_residual_db", study.corridor.day_shift_residual_db);
+  set("radio.sojourn_vs_moving_r", study.heatmap.sojourn_vs_moving_r);
+  set("radio.sojourn_vs_moving_mean_abs_db", study.heatmap.sojourn_vs_moving_mean_abs_db);
+  set("radio.readings", static_cast<double>(study.readings));
+}
+
 }  // namespace
 
 fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
-                     const fs::path& scenario_file, const ProgressHooks& hooks) {
+                     const fs::path& scenario_file, const ProgressHooks& hooks,
+                     const ScenarioStages& stages) {
   params.Validate(scenario_file.empty() ? "<default scenario>" : scenario_file.string());
   Stopwatch total;
   RunWriter writer(out_dir);
@@ -111,6 +138,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
   metrics.Set("scenario.floors", static_cast<double>(params.floors.size()));
 
   Rng root(params.seed);
+  std::vector<Floor> generated;  // floors with a plan, for the radio world
   for (std::size_t i = 0; i < params.floors.size(); ++i) {
     const FloorSpec& spec = params.floors[i];
     hooks.CheckCancel();
@@ -131,12 +159,14 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     } else {
       Floor floor = robot::GenerateFloor(spec, static_cast<int>(i), floor_rng);
       FloorPlanMetrics(metrics, prefix, floor.plan);
-      map = std::move(floor.map);
-      aps = std::move(floor.aps);
+      map = floor.map;
+      aps = floor.aps;
+      generated.push_back(std::move(floor));
     }
     if (!spec.ap_table_file.empty()) {
       writer.RecordInputFile(spec.ap_table_file);
       aps = ReadApTableCsv(spec.ap_table_file);
+      if (spec.layout != FloorLayout::kMap) generated.back().aps = aps;
     }
     MapMetrics(metrics, prefix, map);
     std::size_t dual = 0;
@@ -147,6 +177,25 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);
     writer.RecordTiming("floor." + spec.name, seconds);
+  }
+  if (stages.radio_study && !generated.empty()) {
+    // (a)-(d) on the first generated floor, (e) on one with an open square if there is one.
+    hooks.Report("radio studies", 0.9);
+    Stopwatch watch;
+    const Floor* open_area = &generated.back();
+    for (const Floor& f : generated) {
+      for (const Room& room : f.plan.rooms) {
+        if (room.kind == "square") open_area = &f;
+      }
+    }
+    Rng study_rng = root.Fork("radio-studies");
+    const RadioStudyResults study = robot::RunRadioStudies(
+        generated.front(), *open_area, robot::RadioParams{}, robot::ScannerParams{}, robot::RadioStudyParams{}, study_rng);
+    WriteFileAtomically(writer.staging_dir() / "studies" / "radio.json", RadioStudiesToJson(study).dump(1) + "\n");
+    RadioStudyMetrics(metrics, study);
+    const double seconds = watch.Seconds();
+    metrics.Set("compute.radio_study_s", seconds);
+    writer.RecordTiming("radio_study", seconds);
   }
   hooks.Report("writing run", 1.0);
   metrics.Set("compute.total_s", total.Seconds());

@@ -115,7 +115,8 @@ void DrawChart(Canvas& canvas, const ChartSpec& spec) {
   const double left = 14 + (spec.y.label.empty() ? 0 : kLabelPx + 10) + y_label_width + 8;
   const double right = 24;
   const double top = spec.title.empty() ? 16 : 44;
-  const double bottom = 12 + kTickPx + 10 + (spec.x.label.empty() ? 0 : kLabelPx + 12);
+  const bool legend_below = spec.legend == LegendPosition::kBelow;
+  const double bottom = 12 + kTickPx + 10 + (spec.x.label.empty() ? 0 : kLabelPx + 12) + (legend_below ? 26 : 0);
   const double pw = width - left - right, ph = height - top - bottom;
   AUF_CHECK(pw > 20 && ph > 20) << "chart too small: " << width << " x " << height;
   auto px = [&](double x) { return left + (x - xt.lo) / (xt.hi - xt.lo) * pw; };
@@ -149,7 +150,7 @@ void DrawChart(Canvas& canvas, const ChartSpec& spec) {
   canvas.SetFont(kLabelPx);
   canvas.SetColor(kInk);
   if (!spec.x.label.empty()) {
-    canvas.Text(left + pw / 2, height - 12, spec.x.label, HAlign::kCenter, VAlign::kBottom);
+    canvas.Text(left + pw / 2, height - 12 - (legend_below ? 26 : 0), spec.x.label, HAlign::kCenter, VAlign::kBottom);
   }
   if (!spec.y.label.empty()) {
     canvas.Text(14, top + ph / 2, spec.y.label, HAlign::kCenter, VAlign::kTop, M_PI / 2);
@@ -256,6 +257,33 @@ void DrawChart(Canvas& canvas, const ChartSpec& spec) {
   }
   if (spec.legend == LegendPosition::kNone || entries.empty()) return;
   canvas.SetFont(kLegendPx);
+  auto swatch_at = [&](const Series& s, const Rgba& color, double sx, double cy, double swatch) {
+    if (s.kind == SeriesKind::kBar || s.kind == SeriesKind::kHistogram) {
+      canvas.SetColor(color, s.kind == SeriesKind::kHistogram ? 0.55 : 1.0);
+      cairo_rectangle(cr, sx + 4, cy - 6, swatch - 8, 12);
+      cairo_fill(cr);
+    } else if (s.kind == SeriesKind::kScatter) {
+      FillOrStrokeMarker(canvas, EffectiveMarker(s), sx + swatch / 2, cy, s.marker_size_px, color, 1.0);
+    } else {
+      canvas.Line(sx, cy, sx + swatch, cy, color, s.line_width_px, s.dashed);
+      if (s.marker != Marker::kNone) FillOrStrokeMarker(canvas, s.marker, sx + swatch / 2, cy, s.marker_size_px, color, 1.0);
+    }
+  };
+  if (legend_below) {
+    // One centred row under the x label.
+    double total = 0;
+    for (std::size_t i : entries) total += 26 + 6 + canvas.TextWidth(spec.series[i].label) + 18;
+    double x = left + pw / 2 - total / 2;
+    const double cy = height - 16;
+    for (std::size_t i : entries) {
+      const Series& s = spec.series[i];
+      swatch_at(s, s.color.value_or(Categorical(i)), x, cy, 26);
+      canvas.SetColor(kInk);
+      canvas.Text(x + 32, cy, s.label, HAlign::kLeft, VAlign::kMiddle);
+      x += 26 + 6 + canvas.TextWidth(s.label) + 18;
+    }
+    return;
+  }
   double text_width = 0;
   for (std::size_t i : entries) text_width = std::max(text_width, canvas.TextWidth(spec.series[i].label));
   const double row = 20, swatch = 26, pad = 8;
@@ -315,6 +343,13 @@ void DrawChart(Canvas& canvas, const ChartSpec& spec) {
           }
         }
       }
+      // Annotations must stay readable: covering one costs more than any amount of data.
+      for (const Annotation& a : spec.annotations) {
+        const double ax = left + a.x_fraction * pw, ay = top + (1 - a.y_fraction) * ph;
+        const double aw = 9.0 * static_cast<double>(a.text.size()), ah = 16.0;
+        const bool overlap = ax < cx + box_w && ax + aw > cx && ay < cy + box_h && ay + ah > cy;
+        hidden += overlap ? 1000000 : 0;
+      }
       if (hidden < best_hidden) {
         best_hidden = hidden;
         position = candidate;
@@ -331,16 +366,7 @@ void DrawChart(Canvas& canvas, const ChartSpec& spec) {
     const Rgba color = s.color.value_or(Categorical(entries[k]));
     const double cy = by + pad + row * k + row / 2 - 2;
     const double sx = bx + pad;
-    if (s.kind == SeriesKind::kBar || s.kind == SeriesKind::kHistogram) {
-      canvas.SetColor(color, s.kind == SeriesKind::kHistogram ? 0.55 : 1.0);
-      cairo_rectangle(cr, sx + 4, cy - 6, swatch - 8, 12);
-      cairo_fill(cr);
-    } else if (s.kind == SeriesKind::kScatter) {
-      FillOrStrokeMarker(canvas, EffectiveMarker(s), sx + swatch / 2, cy, s.marker_size_px, color, 1.0);
-    } else {
-      canvas.Line(sx, cy, sx + swatch, cy, color, s.line_width_px, s.dashed);
-      if (s.marker != Marker::kNone) FillOrStrokeMarker(canvas, s.marker, sx + swatch / 2, cy, s.marker_size_px, color, 1.0);
-    }
+    swatch_at(s, color, sx, cy, swatch);
     canvas.SetColor(kInk);
     canvas.Text(sx + swatch + 6, cy, s.label, HAlign::kLeft, VAlign::kMiddle);
   }

@@ -10,6 +10,7 @@
 #include "auf/render/color.hpp"
 #include "auf/render/map_view.hpp"
 #include "auf/reports/html.hpp"
+#include "report_parts.hpp"
 
 namespace auf::reports {
 
@@ -210,20 +211,17 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   const nlohmann::json& manifest = run.manifest;
 
   // Figures available from the data, by id.
-  std::map<std::string, std::string> blocks;
+  detail::FigureSink sink(&report);
   {
-    std::vector<std::pair<std::string, std::string>> panels;
+    std::vector<detail::Panel> panels;
     for (const StoredFloor& floor : floors) {
       if (floor.map.empty()) continue;
-      const std::string png = render::EncodePng(FloorPlanImage(floor));
-      report.figure_files["floor-plan-" + floor.name + ".png"] = png;
-      panels.emplace_back(floor.name + " floor plan", png);
+      panels.push_back({floor.name + " floor plan", "floor-plan-" + floor.name, FloorPlanImage(floor), std::nullopt});
     }
-    if (!panels.empty()) {
-      blocks["floor-plan"] = FigureElement("floor-plan", kFigures[0].caption, panels);
-      report.panels_by_id["floor-plan"] = panels;
-    }
+    sink.Add("floor-plan", panels);
   }
+  detail::AddRadioStudyFigures(run, floors, sink);
+  std::map<std::string, std::string> blocks = sink.blocks();
   {
     // Stage timings from the manifest: an HTML table (not an image), so that figure files stay
     // pixel-identical between runs while measured times differ.
@@ -309,6 +307,28 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   report.html = html.str();
   return report;
 }
+
+namespace detail {
+
+void FigureSink::Add(const std::string& id, const std::vector<Panel>& panels, const std::string& note) {
+  if (panels.empty()) return;
+  std::vector<std::pair<std::string, std::string>> encoded;
+  for (const Panel& panel : panels) {
+    const std::string png = render::EncodePng(panel.image);
+    report_->figure_files[panel.file_stem + ".png"] = png;
+    if (panel.svg) report_->figure_files[panel.file_stem + ".svg"] = *panel.svg;
+    encoded.emplace_back(panel.label, png);
+  }
+  const std::string caption = FigureCaption(id) + (note.empty() ? "" : " " + note);
+  blocks_[id] = FigureElement(id, caption, encoded);
+  report_->panels_by_id[id] = encoded;
+}
+
+Panel FigureSink::Chart(const std::string& label, const std::string& file_stem, const render::ChartSpec& spec) {
+  return {label, file_stem, render::RenderChart(spec), render::RenderChartSvg(spec)};
+}
+
+}  // namespace detail
 
 BuiltReport WriteRunReport(const RunFolder& run, const fs::path& html_path) {
   BuiltReport report = BuildRunReport(run);

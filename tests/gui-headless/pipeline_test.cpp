@@ -153,6 +153,10 @@ TEST(Cli, DemoTwiceWithTheSameSeedGivesTheSameMetricsAndDatabase) {
   ASSERT_EQ(second.exit_code, 0) << second.err;
   EXPECT_EQ(NonComputeMetrics(dir / "a"), NonComputeMetrics(dir / "b"));
   EXPECT_EQ(NonComputeMetrics(dir / "a")["floor.3F.map_width_m"], 72.0);
+  EXPECT_EQ(ReadText(dir / "a" / "studies" / "radio.json"), ReadText(dir / "b" / "studies" / "radio.json"));
+  for (const char* figure : {"band-traces.png", "heatmap-moving.png", "day-shift.svg"}) {
+    EXPECT_EQ(ReadText(dir / "a" / "figures" / figure), ReadText(dir / "b" / "figures" / figure)) << figure;
+  }
   const RunFolder a(dir / "a"), b(dir / "b");
   const auto fa = a.database->ReadFloors(), fb = b.database->ReadFloors();
   ASSERT_EQ(fa.size(), 2u);
@@ -169,6 +173,29 @@ TEST(Cli, DemoTwiceWithTheSameSeedGivesTheSameMetricsAndDatabase) {
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("3F        map 1440 x 1840 cells at 0.05 m"), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("seed       7"), std::string::npos) << info.out;
+}
+
+// Issue 4's targets on the default scenario (seed 1): the statistics emerge from the simulated
+// world, computed as from real scans.
+TEST(Cli, DefaultScenarioRadioStatisticsMeetThePapersObservations) {
+  TempDir dir;
+  const CommandResult result = RunAuf("-q study radio --out " + (dir / "run").string(), dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json m = NonComputeMetrics(dir / "run");
+  EXPECT_GE(m["radio.band_trace_r"].get<double>(), 0.85);
+  EXPECT_LE(m["radio.band_trace_r"].get<double>(), 0.96);
+  for (const char* key : {"radio.loss_ratio_strong_24", "radio.loss_ratio_strong_5"}) {
+    EXPECT_GE(m[key].get<double>(), 0.03) << key;
+    EXPECT_LE(m[key].get<double>(), 0.30) << key;
+  }
+  EXPECT_GT(m["radio.both_lost_weak_share"].get<double>(), 0.8);
+  EXPECT_GE(m["radio.diff_fit_r2"].get<double>(), 0.9);
+  EXPECT_LE(m["radio.day_shift_residual_db"].get<double>(), 2.5);
+  const std::string html = ReadText(dir / "run" / "report.html");
+  for (const char* id : {"loss-ratio", "mean-rssi-fixed", "band-traces", "band-difference", "band-difference-fit",
+                         "day-shift", "heatmap-sojourn-9s", "heatmap-sojourn-3s", "heatmap-moving", "sojourn-vs-moving"}) {
+    EXPECT_NE(html.find(std::string("<figure id=\"fig-") + id + "\""), std::string::npos) << id;
+  }
 }
 
 TEST(Cli, BadInputExitsTwoWithOneLineNamingFileLineAndField) {
@@ -272,8 +299,13 @@ TEST(Cli, ImageDiffFolderModeSummaryAndUpdate) {
   TempDir dir;
   ASSERT_EQ(RunAuf("-q demo --seed 1 --out " + (dir / "a").string(), dir.path()).exit_code, 0);
   ASSERT_EQ(RunAuf("-q demo --seed 2 --out " + (dir / "b").string(), dir.path()).exit_code, 0);
-  fs::copy(dir / "a" / "figures", dir / "expected", fs::copy_options::recursive);
-  fs::copy(dir / "b" / "figures", dir / "actual", fs::copy_options::recursive);
+  // The two floor plans of each run (other figures' names depend on the seed).
+  fs::create_directories(dir / "expected");
+  fs::create_directories(dir / "actual");
+  for (const char* name : {"floor-plan-3F.png", "floor-plan-6F.png"}) {
+    fs::copy_file(dir / "a" / "figures" / name, dir / "expected" / name);
+    fs::copy_file(dir / "b" / "figures" / name, dir / "actual" / name);
+  }
   fs::copy_file(dir / "actual" / "floor-plan-3F.png", dir / "actual" / "extra.png");
   const std::string folders = (dir / "expected").string() + " " + (dir / "actual").string();
   const CommandResult failing = RunAuf("image-diff " + folders + " --diff " + (dir / "summary.html").string(), dir.path());

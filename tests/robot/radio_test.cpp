@@ -36,9 +36,11 @@ ApTable OneAp(const Point2d& at) {
   return aps;
 }
 
+// Deterministic large-scale signal only: no shadowing, no multipath.
 RadioParams NoShadowing() {
   RadioParams params;
   params.shadowing_sigma_db = 0.0;
+  params.multipath_sigma_db = 0.0;
   return params;
 }
 
@@ -108,6 +110,7 @@ TEST(RadioWorld, BandShadowingCorrelationAndDayShift) {
   const FloorPlan plan;  // open space
   RadioParams params;
   params.shadowing_sigma_db = 5.0;
+  params.multipath_sigma_db = 0.0;  // the shadowing fields alone
   Rng rng(7);
   const RadioWorld world(plan, OneAp(Point2d(0, 0)), params, rng);
   const RadioWorld flat(plan, OneAp(Point2d(0, 0)), NoShadowing(), rng);
@@ -131,6 +134,31 @@ TEST(RadioWorld, BandShadowingCorrelationAndDayShift) {
   EXPECT_GE(std::abs(shift), 1.0 - 1.6);
   EXPECT_LE(std::abs(shift), 4.0 + 1.6);
   EXPECT_DOUBLE_EQ(world.DayShiftDb(0, Band::k2G4, 3), world.DayShiftDb(0, Band::k2G4, 4));  // same epoch
+}
+
+TEST(RadioWorld, MultipathDiffersBetweenBandsAndFadesWithinAMetre) {
+  RadioParams params = NoShadowing();
+  params.multipath_sigma_db = 2.5;
+  Rng rng(9);
+  const RadioWorld world(FloorPlan{}, OneAp(Point2d(0, 0)), params, rng);
+  const RadioWorld flat(FloorPlan{}, OneAp(Point2d(0, 0)), NoShadowing(), rng);
+  double same_place = 0, metre_apart = 0, bands = 0, var = 0;
+  const int n = 400;
+  for (int i = 0; i < n; ++i) {
+    const Point2d p(5.0 + (i % 20) * 4.0, 5.0 + (i / 20) * 4.0);
+    const double a = world.MeanRssiDbm(0, Band::k2G4, p) - flat.MeanRssiDbm(0, Band::k2G4, p);
+    const double b = world.MeanRssiDbm(0, Band::k5G, p) - flat.MeanRssiDbm(0, Band::k5G, p);
+    const Point2d q = p + Point2d(2.0, 0);
+    const double c = world.MeanRssiDbm(0, Band::k2G4, q) - flat.MeanRssiDbm(0, Band::k2G4, q);
+    var += a * a;
+    bands += a * b;
+    metre_apart += a * c;
+    same_place += a * (world.MeanRssiDbm(0, Band::k2G4, p) - flat.MeanRssiDbm(0, Band::k2G4, p));
+  }
+  EXPECT_NEAR(std::sqrt(var / n), 2.5, 0.6);
+  EXPECT_DOUBLE_EQ(same_place, var);              // static in space
+  EXPECT_LT(std::abs(bands / var), 0.2);          // independent between bands
+  EXPECT_LT(metre_apart / var, std::exp(-2.0) + 0.15);  // decorrelated 2 m away
 }
 
 TEST(RadioWorld, RejectsBadParamsAndApsWithoutPosition) {

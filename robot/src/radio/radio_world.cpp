@@ -44,6 +44,8 @@ void RadioParams::Validate() const {
   Require(band_shadowing_correlation >= 0 && band_shadowing_correlation <= 1, "band_shadowing_correlation",
           band_shadowing_correlation, "must be in [0, 1]");
   Require(shadowing_terms >= 16, "shadowing_terms", shadowing_terms, "must be >= 16");
+  Require(multipath_sigma_db >= 0 && multipath_sigma_db <= 10, "multipath_sigma_db", multipath_sigma_db, "must be in [0, 10]");
+  Require(multipath_decorrelation_m > 0, "multipath_decorrelation_m", multipath_decorrelation_m, "must be > 0");
   Require(fast_fading_sigma_db >= 0 && fast_fading_sigma_db <= 10, "fast_fading_sigma_db", fast_fading_sigma_db, "must be in [0, 10]");
   Require(abnormal_share >= 0 && abnormal_share < 0.5, "abnormal_share", abnormal_share, "must be in [0, 0.5)");
   Require(abnormal_burst_mean_s > 0, "abnormal_burst_mean_s", abnormal_burst_mean_s, "must be > 0");
@@ -78,8 +80,12 @@ RadioWorld::RadioWorld(const FloorPlan& plan, const ApTable& aps, const RadioPar
   for (std::size_t i = 0; i < aps_.size(); ++i) {
     if (!aps_[i].position_m) throw ConfigError("radio world: access point '" + aps_[i].name + "' has no position");
     Rng ap_rng = rng.Fork("shadowing/" + aps_[i].name);
-    fields_.push_back({CorrelatedField(params_.shadowing_decorrelation_m, params_.shadowing_terms, ap_rng),
-                       CorrelatedField(params_.shadowing_decorrelation_m, params_.shadowing_terms, ap_rng)});
+    CorrelatedField common(params_.shadowing_decorrelation_m, params_.shadowing_terms, ap_rng);
+    CorrelatedField band_only(params_.shadowing_decorrelation_m, params_.shadowing_terms, ap_rng);
+    std::array<CorrelatedField, 2> multipath = {
+        CorrelatedField(params_.multipath_decorrelation_m, params_.shadowing_terms, ap_rng),
+        CorrelatedField(params_.multipath_decorrelation_m, params_.shadowing_terms, ap_rng)};
+    fields_.push_back({std::move(common), std::move(band_only), std::move(multipath)});
   }
 }
 
@@ -140,7 +146,8 @@ double RadioWorld::MeanRssiDbm(int ap, Band band, const Point2d& point_m, int da
   const double shadow = band == Band::k2G4 ? f.common(point_m)
                                            : rho * f.common(point_m) + std::sqrt(1.0 - rho * rho) * f.band_only(point_m);
   double value = p.tx_power_dbm + p.ap_antenna_gain_dbi - path_loss - WallLossDb(ap, band, point_m) +
-                 params_.shadowing_sigma_db * shadow;
+                 params_.shadowing_sigma_db * shadow +
+                 params_.multipath_sigma_db * f.multipath[static_cast<std::size_t>(BandIndex(band))](point_m);
   if (day != 0) {
     const DayState& state = Day(day);
     value += state.shift_db[static_cast<std::size_t>(ap)][static_cast<std::size_t>(BandIndex(band))] +

@@ -12,6 +12,9 @@ namespace auf::robot {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+/// Histogram bins of the band-difference fit: 2 dB keeps a few hundred samples per AP from
+/// turning the goodness of fit into a measure of sampling noise.
+constexpr double kFitBinWidthDb = 2.0;
 
 PoseAtTime StandStill(const Point2d& p) {
   return [p](double) { return Pose2d{p, 0.0}; };
@@ -28,6 +31,32 @@ double MeanReceived(const std::vector<Scan>& scans, int ap, Band band) {
     }
   }
   return n ? sum / n : kNan;
+}
+
+/// Readings within this distance of their median count towards a sojourn value.
+constexpr double kSojournOutlierDb = 6.0;
+
+/// The value of a sojourn: the mean of the received readings of its scans that lie within 6 dB
+/// of their median, so a single disturbed scan does not pull it; NaN if none.
+double SojournValue(const std::vector<Scan>& scans, int ap, Band band) {
+  std::vector<double> values;
+  for (const Scan& scan : scans) {
+    if (const Reading* r = scan.Find(ap, band); r && r->rssi_dbm) values.push_back(*r->rssi_dbm);
+  }
+  if (values.empty()) return kNan;
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t mid = sorted.size() / 2;
+  const double median = sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
+  double sum = 0;
+  int n = 0;
+  for (double v : values) {
+    if (std::abs(v - median) <= kSojournOutlierDb) {
+      sum += v;
+      ++n;
+    }
+  }
+  return sum / n;  // n >= 1: the median's own neighbourhood is never empty
 }
 
 const Room* LargestRoom(const FloorPlan& plan, const std::string& kind) {
@@ -81,24 +110,6 @@ struct LossCounter {
     }
   }
 };
-
-std::vector<double> ToVector(const nlohmann::json& j) {
-  std::vector<double> v;
-  for (const auto& x : j) v.push_back(x.is_null() ? kNan : x.get<double>());
-  return v;
-}
-
-nlohmann::json FromVector(const std::vector<double>& v) {
-  nlohmann::json j = nlohmann::json::array();
-  for (double x : v) {
-    if (std::isfinite(x)) {
-      j.push_back(x);
-    } else {
-      j.push_back(nullptr);
-    }
-  }
-  return j;
-}
 
 }  // namespace
 
@@ -226,6 +237,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
     const Point2d start = towards_b ? end_a : end_b, finish = towards_b ? end_b : end_a;
     CorridorTraceResult& trace = results.corridor;
     trace.ap_name = floor.aps[static_cast<std::size_t>(ap)].name;
+    trace.later_day = params.shift_days;
     for (int day : {0, params.shift_days}) {
       for (int i = 0; i < params.corridor_points; ++i) {
         const double t = static_cast<double>(i) / (params.corridor_points - 1);
@@ -234,16 +246,25 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
         clock_s += params.point_sojourn_s + 2.0;  // and a short drive to the next point
         if (day == 0) {
           trace.distance_m.push_back(t * length);
-          trace.rssi_24.push_back(MeanReceived(scans, ap, Band::k2G4));
-          trace.rssi_5.push_back(MeanReceived(scans, ap, Band::k5G));
+          trace.rssi_24.push_back(SojournValue(scans, ap, Band::k2G4));
+          trace.rssi_5.push_back(SojournValue(scans, ap, Band::k5G));
         } else {
-          trace.rssi_24_later.push_back(MeanReceived(scans, ap, Band::k2G4));
-          trace.rssi_5_later.push_back(MeanReceived(scans, ap, Band::k5G));
+          trace.rssi_24_later.push_back(SojournValue(scans, ap, Band::k2G4));
+          trace.rssi_5_later.push_back(SojournValue(scans, ap, Band::k5G));
         }
       }
     }
     trace.correlation = PearsonR(trace.rssi_24, trace.rssi_5);
-    // Day shift: per band mean difference; residual: the spread left after removing it.
+    // Day shift per band: the median difference (robust to disturbed points, as the paper's
+    // maintenance offset is estimated from normal readings). Residual: the spread left after
+    // removing it, as 1.4826 * MAD, which equals the standard deviation for Gaussian noise but is
+    // not dominated by the few disturbance bursts.
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return kNan;
+      std::sort(v.begin(), v.end());
+      const std::size_t mid = v.size() / 2;
+      return v.size() % 2 ? v[mid] : 0.5 * (v[mid - 1] + v[mid]);
+    };
     std::vector<double> residuals;
     for (int b = 0; b < 2; ++b) {
       const auto& before = b == 0 ? trace.rssi_24 : trace.rssi_5;
@@ -252,13 +273,11 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
       for (std::size_t i = 0; i < before.size(); ++i) {
         if (std::isfinite(before[i]) && std::isfinite(after[i])) diffs.push_back(after[i] - before[i]);
       }
-      const double shift = diffs.empty() ? kNan : std::accumulate(diffs.begin(), diffs.end(), 0.0) / diffs.size();
+      const double shift = median(diffs);
       (b == 0 ? trace.day_shift_db_24 : trace.day_shift_db_5) = shift;
-      for (double d : diffs) residuals.push_back(d - shift);
+      for (double d : diffs) residuals.push_back(std::abs(d - shift));
     }
-    double ss = 0;
-    for (double r : residuals) ss += r * r;
-    trace.day_shift_residual_db = residuals.size() > 1 ? std::sqrt(ss / (residuals.size() - 1)) : kNan;
+    trace.day_shift_residual_db = residuals.size() > 1 ? 1.4826 * median(residuals) : kNan;
   }
 
   // (c) A floor survey with one 3 s scan per grid point: band differences of the two APs with
@@ -296,7 +315,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
         for (double d : fit.differences_db) var += (d - fit.mean_db) * (d - fit.mean_db);
         fit.sd_db = std::sqrt(var / (n - 1));
       }
-      fit.fit_r2 = NormalFitR2(fit.differences_db);
+      fit.fit_r2 = NormalFitR2(fit.differences_db, kFitBinWidthDb);
       results.band_difference.push_back(std::move(fit));
     }
   }
@@ -328,7 +347,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
           const Point2d p = heat.grid.CellCenter({c, r});
           const std::vector<Scan> scans = heat_scanner.ScanAlong(t, t + seconds, StandStill(p), 0, &truth);
           t += seconds + step / params.moving_speed_mps;
-          (*cells)[heat.grid.Offset({c, r})] = MeanReceived(scans, ap, heat.band);
+          (*cells)[heat.grid.Offset({c, r})] = SojournValue(scans, ap, heat.band);
         }
       }
     }
@@ -385,101 +404,6 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
   results.loss_ratio_strong_5 = losses.strong[1] ? static_cast<double>(losses.single_lost[1]) / losses.strong[1] : kNan;
   results.both_lost_weak_share = losses.both_lost ? static_cast<double>(losses.both_lost_weak) / losses.both_lost : kNan;
   return results;
-}
-
-nlohmann::json RadioStudiesToJson(const RadioStudyResults& r) {
-  nlohmann::json fixed = nlohmann::json::array();
-  for (const FixedLocationResult& f : r.fixed) {
-    fixed.push_back({{"name", f.name}, {"x_m", f.position_m.x()}, {"y_m", f.position_m.y()},
-                     {"loss_ratio_24", FromVector(f.loss_ratio_24)}, {"loss_ratio_5", FromVector(f.loss_ratio_5)},
-                     {"mean_dbm_24", FromVector(f.mean_dbm_24)}, {"mean_dbm_5", FromVector(f.mean_dbm_5)}});
-  }
-  nlohmann::json fits = nlohmann::json::array();
-  for (const BandDifferenceResult& f : r.band_difference) {
-    fits.push_back({{"ap", f.ap_name}, {"differences_db", FromVector(f.differences_db)}, {"mean_db", f.mean_db},
-                    {"sd_db", f.sd_db}, {"fit_r2", std::isfinite(f.fit_r2) ? nlohmann::json(f.fit_r2) : nlohmann::json()}});
-  }
-  const CorridorTraceResult& c = r.corridor;
-  const HeatmapResult& h = r.heatmap;
-  return {{"floor", r.floor},
-          {"heatmap_floor", r.heatmap_floor},
-          {"aps", r.ap_names},
-          {"fixed", fixed},
-          {"corridor", {{"ap", c.ap_name}, {"distance_m", FromVector(c.distance_m)}, {"rssi_24", FromVector(c.rssi_24)},
-                        {"rssi_5", FromVector(c.rssi_5)}, {"rssi_24_later", FromVector(c.rssi_24_later)},
-                        {"rssi_5_later", FromVector(c.rssi_5_later)}, {"correlation", c.correlation},
-                        {"day_shift_db_24", c.day_shift_db_24}, {"day_shift_db_5", c.day_shift_db_5},
-                        {"day_shift_residual_db", c.day_shift_residual_db}}},
-          {"band_difference", fits},
-          {"heatmap", {{"ap", h.ap_name}, {"band", std::string(BandName(h.band))},
-                       {"grid", {{"width_cells", h.grid.width_cells}, {"height_cells", h.grid.height_cells},
-                                 {"resolution_m", h.grid.resolution_m}, {"origin_x_m", h.grid.origin_m.x()},
-                                 {"origin_y_m", h.grid.origin_m.y()}}},
-                       {"sojourn_9s", FromVector(h.sojourn_9s)}, {"sojourn_3s", FromVector(h.sojourn_3s)},
-                       {"moving", FromVector(h.moving)}, {"sojourn_vs_moving_r", h.sojourn_vs_moving_r},
-                       {"sojourn_vs_moving_mean_abs_db", h.sojourn_vs_moving_mean_abs_db}}},
-          {"loss_ratio_strong_24", r.loss_ratio_strong_24},
-          {"loss_ratio_strong_5", r.loss_ratio_strong_5},
-          {"both_lost_weak_share", r.both_lost_weak_share},
-          {"readings", r.readings}};
-}
-
-RadioStudyResults RadioStudiesFromJson(const nlohmann::json& j, const std::string& label) {
-  try {
-    RadioStudyResults r;
-    r.floor = j.at("floor").get<std::string>();
-    r.heatmap_floor = j.at("heatmap_floor").get<std::string>();
-    r.ap_names = j.at("aps").get<std::vector<std::string>>();
-    for (const auto& f : j.at("fixed")) {
-      FixedLocationResult fixed;
-      fixed.name = f.at("name").get<std::string>();
-      fixed.position_m = Point2d(f.at("x_m").get<double>(), f.at("y_m").get<double>());
-      fixed.loss_ratio_24 = ToVector(f.at("loss_ratio_24"));
-      fixed.loss_ratio_5 = ToVector(f.at("loss_ratio_5"));
-      fixed.mean_dbm_24 = ToVector(f.at("mean_dbm_24"));
-      fixed.mean_dbm_5 = ToVector(f.at("mean_dbm_5"));
-      r.fixed.push_back(std::move(fixed));
-    }
-    const auto& c = j.at("corridor");
-    r.corridor.ap_name = c.at("ap").get<std::string>();
-    r.corridor.distance_m = ToVector(c.at("distance_m"));
-    r.corridor.rssi_24 = ToVector(c.at("rssi_24"));
-    r.corridor.rssi_5 = ToVector(c.at("rssi_5"));
-    r.corridor.rssi_24_later = ToVector(c.at("rssi_24_later"));
-    r.corridor.rssi_5_later = ToVector(c.at("rssi_5_later"));
-    r.corridor.correlation = c.at("correlation").get<double>();
-    r.corridor.day_shift_db_24 = c.at("day_shift_db_24").get<double>();
-    r.corridor.day_shift_db_5 = c.at("day_shift_db_5").get<double>();
-    r.corridor.day_shift_residual_db = c.at("day_shift_residual_db").get<double>();
-    for (const auto& f : j.at("band_difference")) {
-      BandDifferenceResult fit;
-      fit.ap_name = f.at("ap").get<std::string>();
-      fit.differences_db = ToVector(f.at("differences_db"));
-      fit.mean_db = f.at("mean_db").get<double>();
-      fit.sd_db = f.at("sd_db").get<double>();
-      fit.fit_r2 = f.at("fit_r2").is_null() ? kNan : f.at("fit_r2").get<double>();
-      r.band_difference.push_back(std::move(fit));
-    }
-    const auto& h = j.at("heatmap");
-    r.heatmap.ap_name = h.at("ap").get<std::string>();
-    r.heatmap.band = ParseBand(h.at("band").get<std::string>()).value_or(Band::k2G4);
-    const auto& g = h.at("grid");
-    r.heatmap.grid = GridGeometry{g.at("width_cells").get<int>(), g.at("height_cells").get<int>(), g.at("resolution_m").get<double>(),
-                                  Point2d(g.at("origin_x_m").get<double>(), g.at("origin_y_m").get<double>())};
-    r.heatmap.sojourn_9s = ToVector(h.at("sojourn_9s"));
-    r.heatmap.sojourn_3s = ToVector(h.at("sojourn_3s"));
-    r.heatmap.moving = ToVector(h.at("moving"));
-    r.heatmap.sojourn_vs_moving_r = h.at("sojourn_vs_moving_r").get<double>();
-    r.heatmap.sojourn_vs_moving_mean_abs_db = h.at("sojourn_vs_moving_mean_abs_db").get<double>();
-    r.loss_ratio_strong_24 = j.at("loss_ratio_strong_24").get<double>();
-    r.loss_ratio_strong_5 = j.at("loss_ratio_strong_5").get<double>();
-    r.both_lost_weak_share = j.at("both_lost_weak_share").get<double>();
-    r.readings = j.at("readings").get<std::size_t>();
-    if (r.heatmap.sojourn_9s.size() != r.heatmap.grid.size()) throw InputError(label, 0, "heatmap", "grid and values disagree");
-    return r;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(label, 0, "", std::string("malformed radio study: ") + e.what());
-  }
 }
 
 }  // namespace auf::robot

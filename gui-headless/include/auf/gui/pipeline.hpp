@@ -14,12 +14,17 @@
 
 namespace auf::gui {
 
-/// Runs a scenario into `out_dir`: floors (generated or loaded), APs, and every stage available.
+/// Which stages a scenario run executes (later issues add survey, recovery, localization).
+struct ScenarioStages {
+  bool radio_study = true;  ///< The paper's radio studies on the generated floors.
+};
+
+/// Runs a scenario into `out_dir`: floors (generated or loaded), APs, and the chosen stages.
 /// `scenario_file` (may be empty for the embedded default) is hashed into the manifest.
 /// \throws auf::Error subclasses on bad input or I/O; nothing is left under `out_dir` then.
 std::filesystem::path RunScenario(const ScenarioParams& params, const std::filesystem::path& out_dir,
                                   const std::filesystem::path& scenario_file,
-                                  const ProgressHooks& hooks = {});
+                                  const ProgressHooks& hooks = {}, const ScenarioStages& stages = {});
 
 /// Input of `auf import`.
 struct ImportRequest {

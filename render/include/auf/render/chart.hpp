@@ -50,8 +50,9 @@ struct Annotation {
   std::string text;
 };
 
-/// kBest picks the corner whose legend box covers the fewest data points and bars.
-enum class LegendPosition { kBest, kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
+/// kBest picks the corner whose legend box covers the fewest data points, bars and annotations;
+/// kBelow puts the legend in a row under the plot, for charts that fill every corner.
+enum class LegendPosition { kBest, kTopRight, kTopLeft, kBottomRight, kBottomLeft, kBelow, kNone };
 
 struct ChartSpec {
   std::string title;

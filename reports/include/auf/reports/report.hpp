@@ -21,7 +21,7 @@ std::string FigureCaption(const std::string& id);
 
 struct BuiltReport {
   std::string html;
-  /// File name (e.g. "floor-plan-3F.png") -> PNG bytes; the HTML embeds the same images.
+  /// File name (e.g. "floor-plan-3F.png", "band-traces.svg") -> bytes; the HTML embeds the PNGs.
   std::map<std::string, std::string> figure_files;
   /// Figure id -> its panels (label, PNG bytes), for side-by-side comparisons.
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> panels_by_id;

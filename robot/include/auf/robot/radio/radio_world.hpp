@@ -53,6 +53,11 @@ struct RadioParams {
   double shadowing_decorrelation_m = 5.0;  ///< Exponential correlation distance; 4-6 m.
   double band_shadowing_correlation = 0.7;  ///< Correlation of the two bands' shadowing.
   int shadowing_terms = 256;             ///< Random Fourier features per field.
+  /// Small-scale multipath: static in space, independent between the bands (their wavelengths
+  /// differ), decorrelating within about a metre. It is what keeps the two bands of one AP from
+  /// tracking each other exactly (the AuF data: r = 0.92, band-difference sd 7-9 dB).
+  double multipath_sigma_db = 2.5;
+  double multipath_decorrelation_m = 1.0;
   double fast_fading_sigma_db = 2.0;     ///< Per-reading fading; 2-3 dB.
   /// Abnormal disturbances (people, doors, multipath): bursts per AP radio covering about this
   /// share of the time, each lasting about burst_mean_s, shifting readings by 8-20 dB.
@@ -102,6 +107,7 @@ class RadioWorld {
  private:
   struct ApFields {
     CorrelatedField common, band_only;
+    std::array<CorrelatedField, 2> multipath;  ///< Per band.
   };
   /// Per AP and band: the day's shift and its small spatial field.
   struct DayState {
@@ -110,7 +116,7 @@ class RadioWorld {
   };
   const DayState& Day(int day) const;
 
-  const FloorPlan& plan_;
+  FloorPlan plan_;  ///< Owned: callers may pass a temporary.
   ApTable aps_;
   RadioParams params_;
   std::uint64_t day_seed_;

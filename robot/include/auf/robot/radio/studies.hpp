@@ -10,13 +10,13 @@
 /// The statistics are computed from the simulated scans exactly as from real ones; nothing here
 /// sets a result.
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "auf/core/rng.hpp"
 #include "auf/core/types/floor_plan.hpp"
 #include "auf/core/types/grid_layers.hpp"
+#include "auf/core/types/radio_study.hpp"
 #include "auf/robot/radio/radio_world.hpp"
 #include "auf/robot/radio/scanner.hpp"
 
@@ -36,60 +36,10 @@ struct RadioStudyParams {
   void Validate() const;
 };
 
-struct FixedLocationResult {
-  std::string name;
-  Point2d position_m = Point2d::Zero();
-  std::vector<double> loss_ratio_24, loss_ratio_5;  ///< Per AP: lost scans / scans.
-  std::vector<double> mean_dbm_24, mean_dbm_5;      ///< Per AP: mean of received readings (NaN if none).
-};
-
-struct CorridorTraceResult {
-  std::string ap_name;
-  std::vector<double> distance_m;       ///< Along the path, 0 = far end.
-  std::vector<double> rssi_24, rssi_5;  ///< Day 0 mean of received readings per point (NaN if none).
-  std::vector<double> rssi_24_later, rssi_5_later;  ///< The same `shift_days` later.
-  double correlation = 0.0;             ///< Pearson r of the day-0 traces where both are heard.
-  double day_shift_db_24 = 0.0, day_shift_db_5 = 0.0;  ///< Mean later - day 0 per band.
-  double day_shift_residual_db = 0.0;   ///< Std of the differences after removing those shifts.
-};
-
-struct BandDifferenceResult {
-  std::string ap_name;
-  std::vector<double> differences_db;  ///< RSSI_2.4 - RSSI_5 where both were heard.
-  double mean_db = 0.0, sd_db = 0.0;
-  double fit_r2 = 0.0;                 ///< R^2 of the histogram density against the normal fit.
-};
-
-struct HeatmapResult {
-  std::string ap_name;
-  Band band = Band::k2G4;
-  GridGeometry grid;                   ///< Over the surveyed area.
-  std::vector<double> sojourn_9s, sojourn_3s, moving;  ///< Mean per cell, NaN = nothing received.
-  double sojourn_vs_moving_r = 0.0;    ///< Correlation of 9 s sojourn and moving cell means.
-  double sojourn_vs_moving_mean_abs_db = 0.0;
-};
-
-struct RadioStudyResults {
-  std::string floor, heatmap_floor;
-  std::vector<std::string> ap_names;
-  std::vector<FixedLocationResult> fixed;   ///< (a), two locations.
-  CorridorTraceResult corridor;             ///< (b) and (d).
-  std::vector<BandDifferenceResult> band_difference;  ///< (c), two APs.
-  HeatmapResult heatmap;                    ///< (e).
-  double loss_ratio_strong_24 = 0.0;        ///< Single-band loss share of strong readings.
-  double loss_ratio_strong_5 = 0.0;
-  double both_lost_weak_share = 0.0;        ///< Share of both-band losses that were weak.
-  std::size_t readings = 0;                 ///< Readings behind the loss statistics.
-};
-
 /// Runs the five studies: (a)-(d) on `floor`, (e) on `heatmap_floor` (an open area, e.g. 6F).
 /// \throws ConfigError on bad params; PlanningError if a floor has no corridor of the length.
 RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor, const RadioParams& radio,
                                   const ScannerParams& scanner, const RadioStudyParams& params, Rng& rng);
-
-nlohmann::json RadioStudiesToJson(const RadioStudyResults& results);
-/// \throws InputError naming `label` on a malformed document.
-RadioStudyResults RadioStudiesFromJson(const nlohmann::json& json, const std::string& label);
 
 /// Pearson correlation over pairs where both are finite; NaN with fewer than 3 pairs.
 double PearsonR(const std::vector<double>& a, const std::vector<double>& b);

@@ -1,0 +1,41 @@
+#pragma once
+// Private to reports/: how figure builders hand their panels to the report.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "auf/core/store/run_store.hpp"
+#include "auf/render/chart.hpp"
+#include "auf/render/image.hpp"
+#include "auf/reports/report.hpp"
+
+namespace auf::reports::detail {
+
+struct Panel {
+  std::string label;              ///< Alt text and comparison row label.
+  std::string file_stem;          ///< figures/<stem>.png (and .svg for charts).
+  render::Image image;
+  std::optional<std::string> svg;
+};
+
+/// Collects rendered figures by id; the report lays them out in the paper's order.
+class FigureSink {
+ public:
+  explicit FigureSink(BuiltReport* report) : report_(report) {}
+  /// Adds a figure with its panels; `note` (HTML-escaped) is appended to the caption.
+  void Add(const std::string& id, const std::vector<Panel>& panels, const std::string& note = "");
+  /// A chart panel: PNG and SVG from the same spec.
+  static Panel Chart(const std::string& label, const std::string& file_stem, const render::ChartSpec& spec);
+  const std::map<std::string, std::string>& blocks() const { return blocks_; }
+
+ private:
+  BuiltReport* report_;
+  std::map<std::string, std::string> blocks_;
+};
+
+/// The radio-study figures from studies/radio.json, if the run has it.
+void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
+
+}  // namespace auf::reports::detail
