@@ -24,6 +24,7 @@ add_library(auf_core
   src/io/yaml_fields.cpp
   src/logging.cpp
   src/scenario.cpp
+  src/statistics.cpp
   src/store/metrics.cpp
   src/store/run_store.cpp
 )

@@ -98,6 +98,10 @@ int main(int argc, char** argv) {
   study_radio->add_option("--scenario", study_scenario, "Scenario YAML (default: the embedded scenario)");
   study_radio->add_option("--seed", study_seed, "Override the scenario seed");
   study_radio->add_option("--out", study_out, "Run folder to write (replaced atomically)")->required();
+  std::vector<std::string> study_from;
+  study_radio->add_option("--from", study_from,
+                          "Imported run folder(s) (auf import ...) whose surveys are analysed beside the simulation")
+      ->check(CLI::ExistingDirectory);
 
   // auf report
   auto* report = app.add_subcommand("report", "Write the self-contained HTML report of a run folder");
@@ -186,7 +190,9 @@ int main(int argc, char** argv) {
     } else if (*study) {
       auf::ScenarioParams params = study_scenario.empty() ? auf::DefaultScenario() : auf::LoadScenarioYaml(study_scenario);
       if (study_seed) params.seed = *study_seed;
-      const auto folder = auf::gui::RunScenario(params, study_out, study_scenario, HooksFor(bar), {.radio_study = true});
+      auf::gui::ScenarioStages stages;
+      stages.real_runs.assign(study_from.begin(), study_from.end());
+      const auto folder = auf::gui::RunScenario(params, study_out, study_scenario, HooksFor(bar), stages);
       bar.Finish();
       PrintFinished(folder);
     } else if (*report) {

@@ -1,5 +1,6 @@
 #include "auf/gui/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -12,6 +13,7 @@
 #include "auf/core/io/scan_logs.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/rng.hpp"
+#include "auf/core/statistics.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/core/types/floor_plan.hpp"
 #include "auf/core/version.hpp"
@@ -119,6 +121,16 @@ void RadioStudyMetrics(Metrics& metrics, const RadioStudyResults& study) {
   set("radio.sojourn_vs_moving_r", study.heatmap.sojourn_vs_moving_r);
   set("radio.sojourn_vs_moving_mean_abs_db", study.heatmap.sojourn_vs_moving_mean_abs_db);
   set("radio.readings", static_cast<double>(study.readings));
+  auto statistics = [&](const std::string& prefix, const SurveyRadioStatistics& s) {
+    set(prefix + ".pooled_r", s.pooled_r);
+    set(prefix + ".p_24_lost_given_5", s.p_24_lost_given_5);
+    set(prefix + ".p_5_lost_given_24", s.p_5_lost_given_24);
+    set(prefix + ".mean_difference_db", s.mean_difference_db);
+    set(prefix + ".sd_difference_db", s.sd_difference_db);
+    set(prefix + ".fit_r2", s.fit_r2);
+  };
+  statistics("radio.floor_survey", study.floor_survey);
+  for (const auto& [label, s] : study.real) statistics("radio.real." + label, s);
 }
 
 }  // namespace
@@ -189,8 +201,20 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
       }
     }
     Rng study_rng = root.Fork("radio-studies");
-    const RadioStudyResults study = robot::RunRadioStudies(
+    RadioStudyResults study = robot::RunRadioStudies(
         generated.front(), *open_area, robot::RadioParams{}, robot::ScannerParams{}, robot::RadioStudyParams{}, study_rng);
+    // Real surveys, analysed by the same rules as the simulated floor survey.
+    for (const fs::path& real_dir : stages.real_runs) {
+      const RunFolder real(real_dir);
+      writer.manifest()["real_runs"].push_back(fs::absolute(real_dir).string());
+      const std::vector<StoredFloor> floors = real.database->ReadFloors();
+      for (const Survey& survey : real.database->ReadSurveys()) {
+        const auto floor = std::find_if(floors.begin(), floors.end(), [&](const StoredFloor& f) { return f.name == survey.floor; });
+        if (floor == floors.end()) throw InputError(real_dir.string(), 0, "surveys.floor", "= '" + survey.floor + "': no such floor in the run");
+        const std::string label = survey.floor + (survey.day ? "-day" + std::to_string(survey.day) : "");
+        study.real.emplace_back(label, ComputeSurveyRadioStatistics(survey.scans, floor->aps));
+      }
+    }
     WriteFileAtomically(writer.staging_dir() / "studies" / "radio.json", RadioStudiesToJson(study).dump(1) + "\n");
     RadioStudyMetrics(metrics, study);
     const double seconds = watch.Seconds();

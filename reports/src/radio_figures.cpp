@@ -3,12 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/radio_study_json.hpp"
 #include "auf/render/map_view.hpp"
+#include "auf/reports/html.hpp"
 #include "report_parts.hpp"
 
 namespace auf::reports::detail {
@@ -122,6 +124,9 @@ void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& 
     for (std::size_t i = 0; i < c.rssi_24.size(); ++i) diff.push_back(c.rssi_24[i] - c.rssi_5[i]);
     ChartSpec d;
     d.title = "RSSI(2.4 GHz) \u2212 RSSI(5 GHz) along the corridor";
+    d.x.min = 0.0;
+    d.x.max = c.distance_m.empty() ? 1.0 : c.distance_m.back();
+    d.legend = render::LegendPosition::kNone;
     d.x.label = "Distance along the path [m]";
     d.y.label = "Difference [dB]";
     d.width_px = 640;
@@ -160,6 +165,38 @@ void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& 
       panels.push_back(FigureSink::Chart(f.ap_name, "band-difference-fit-" + f.ap_name, spec));
     }
     sink.Add("band-difference-fit", panels, "Readings of a floor survey (one 3 s scan per 2 m grid point) where both bands were heard; R\u00b2 of the 2 dB histogram against the normal fit.");
+  }
+
+  // Simulated and real dual-band statistics side by side.
+  {
+    std::vector<std::pair<std::string, const SurveyRadioStatistics*>> columns = {{"simulated " + r.floor + " floor survey", &r.floor_survey}};
+    for (const auto& [label, stats] : r.real) columns.emplace_back("real: " + label, &stats);
+    const auto cell = [](double v, const char* format) { return std::isfinite(v) ? Format(format, v) : std::string("\u2013"); };
+    const std::pair<const char*, std::function<std::string(const SurveyRadioStatistics&)>> rows[] = {
+        {"scans", [](const SurveyRadioStatistics& s) { return std::to_string(s.scans); }},
+        {"dual-band APs", [](const SurveyRadioStatistics& s) { return std::to_string(s.dual_band_aps); }},
+        {"pairs (both bands heard)", [](const SurveyRadioStatistics& s) { return std::to_string(s.pairs); }},
+        {"pooled r (2.4 vs 5 GHz)", [&](const SurveyRadioStatistics& s) { return cell(s.pooled_r, "%.3f"); }},
+        {"median per-AP r", [&](const SurveyRadioStatistics& s) { return cell(s.median_ap_r, "%.3f"); }},
+        {"P(2.4 lost | 5 heard)", [&](const SurveyRadioStatistics& s) { return cell(s.p_24_lost_given_5, "%.3f"); }},
+        {"P(5 lost | 2.4 heard)", [&](const SurveyRadioStatistics& s) { return cell(s.p_5_lost_given_24, "%.3f"); }},
+        {"mean RSSI_2.4 \u2212 RSSI_5 [dB]", [&](const SurveyRadioStatistics& s) { return cell(s.mean_difference_db, "%.2f"); }},
+        {"sd of the difference [dB]", [&](const SurveyRadioStatistics& s) { return cell(s.sd_difference_db, "%.2f"); }},
+        {"normal-fit R\u00b2 (AP with most pairs)", [&](const SurveyRadioStatistics& s) { return cell(s.fit_r2, "%.3f"); }},
+    };
+    std::ostringstream html;
+    html << "<div id=\"fig-table-radio-statistics\"><table><thead><tr><th>statistic</th>";
+    for (const auto& [label, stats] : columns) html << "<th class=\"num\">" << HtmlEscape(label) << "</th>";
+    html << "</tr></thead><tbody>";
+    for (const auto& [name, value] : rows) {
+      html << "<tr><td>" << HtmlEscape(name) << "</td>";
+      for (const auto& [label, stats] : columns) html << "<td class=\"num\">" << HtmlEscape(value(*stats)) << "</td>";
+      html << "</tr>";
+    }
+    html << "</tbody></table><div class=\"tablecaption\"><b>fig-table-radio-statistics.</b> " << HtmlEscape(FigureCaption("table-radio-statistics"));
+    if (r.real.empty()) html << " No real survey was given: run <code>auf study radio --from RUN</code> with an imported run to add one.";
+    html << "</div></div>\n";
+    sink.AddHtml("table-radio-statistics", html.str());
   }
 
   // (d) The corridor again, days later.

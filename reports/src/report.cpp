@@ -47,6 +47,7 @@ constexpr FigureInfo kFigures[] = {
     {"band-traces", "lost-signal", "2.4 and 5 GHz RSSI along a 65 m corridor towards the AP (paper Fig. 5a).", "the radio study"},
     {"band-difference", "lost-signal", "Band difference RSSI(2.4) − RSSI(5) along the corridor (paper Fig. 5b).", "the radio study"},
     {"band-difference-fit", "lost-signal", "Gaussian fit of the band difference for two APs (paper Fig. 6).", "the radio study"},
+    {"table-radio-statistics", "lost-signal", "Dual-band statistics of the simulated floor survey beside imported real surveys, computed by the same rules: pooled correlation of the two bands, the probability that one band is lost while the other is heard, and the band difference.", "the radio study"},
     {"gpmap-lost-recovery", "lost-signal", "GP maps without sojourn, with lost-signal recovery and of the baseline, with measured / lost / recovered points (paper Fig. 9).", "signal recovery"},
     {"day-shift", "abnormal-signal", "The same path surveyed three days apart (paper Fig. 8).", "the radio study"},
     {"gpmap-abnormal-recovery", "abnormal-signal", "GP maps before and after abnormal-signal recovery, with abnormal and resurveyed points (paper Fig. 10).", "signal recovery"},

@@ -28,6 +28,8 @@ class FigureSink {
   void Add(const std::string& id, const std::vector<Panel>& panels, const std::string& note = "");
   /// A chart panel: PNG and SVG from the same spec.
   static Panel Chart(const std::string& label, const std::string& file_stem, const render::ChartSpec& spec);
+  /// Adds a ready HTML block (a table) under its id.
+  void AddHtml(const std::string& id, const std::string& html) { blocks_[id] = html; }
   const std::map<std::string, std::string>& blocks() const { return blocks_; }
 
  private:

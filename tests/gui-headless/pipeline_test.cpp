@@ -345,6 +345,43 @@ TEST(Cli, CompareWritesOnePageAndNeedsTwoRuns) {
   EXPECT_NE(missing.err.find("not a folder"), std::string::npos) << missing.err;
 }
 
+// The statistics of the AuF authors' own surveys, computed by auf, against the values the
+// dataset's README computed independently (pooled r 0.92 square / 0.67-0.74 corridor,
+// P(2.4 lost | 5 heard) 0.22-0.31, P(5 lost | 2.4 heard) 0.02-0.15, 2.4 GHz 5-11 dB stronger).
+TEST(CliRealData, RadioStatisticsOfTheAuthorsSurveysBesideTheSimulation) {
+  AUF_SKIP_WITHOUT_SHARED_DATA(shared);
+  const fs::path site = shared / "wifi" / "auf_sldai_robot";
+  if (!fs::exists(site / "AP.txt")) GTEST_SKIP() << "auf_sldai_robot is absent";
+  TempDir dir;
+  for (const char* name : {"3F_square", "3F_corridor"}) {
+    const CommandResult imported =
+        RunAuf("-q import auf-wide " + (site / name / "resurveyed" / "survey0.csv").string() + " --ap-list " +
+                   (site / "AP.txt").string() + " --floor " + name + " --out " + (dir / name).string(),
+               dir.path());
+    ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  }
+  const CommandResult study = RunAuf("-q study radio --from " + (dir / "3F_square").string() + " --from " +
+                                         (dir / "3F_corridor").string() + " --out " + (dir / "study").string(),
+                                     dir.path());
+  ASSERT_EQ(study.exit_code, 0) << study.err;
+  const nlohmann::json m = NonComputeMetrics(dir / "study");
+  EXPECT_NEAR(m["radio.real.3F_square.pooled_r"].get<double>(), 0.92, 0.02);
+  EXPECT_GT(m["radio.real.3F_corridor.pooled_r"].get<double>(), 0.65);
+  EXPECT_LT(m["radio.real.3F_corridor.pooled_r"].get<double>(), 0.80);
+  for (const char* s : {"3F_square", "3F_corridor"}) {
+    const std::string p = std::string("radio.real.") + s;
+    EXPECT_GE(m[p + ".p_24_lost_given_5"].get<double>(), 0.22) << s;
+    EXPECT_LE(m[p + ".p_24_lost_given_5"].get<double>(), 0.31) << s;
+    EXPECT_GE(m[p + ".p_5_lost_given_24"].get<double>(), 0.02) << s;
+    EXPECT_LE(m[p + ".p_5_lost_given_24"].get<double>(), 0.15) << s;
+    EXPECT_GE(m[p + ".mean_difference_db"].get<double>(), 5.0) << s;
+    EXPECT_LE(m[p + ".mean_difference_db"].get<double>(), 11.0) << s;
+  }
+  const std::string html = ReadText(dir / "study" / "report.html");
+  EXPECT_NE(html.find("real: 3F_square"), std::string::npos);
+  EXPECT_NE(html.find("simulated 3F floor survey"), std::string::npos);
+}
+
 TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {
   AUF_SKIP_WITHOUT_SHARED_DATA(shared);
   const fs::path site = shared / "wifi" / "auf_sldai_robot";

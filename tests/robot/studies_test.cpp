@@ -63,6 +63,10 @@ TEST(RadioStudies, ProduceEverySeriesWithPlausibleStatistics) {
   EXPECT_GT(r.loss_ratio_strong_24, r.loss_ratio_strong_5);  // 2.4 GHz loses more, as on the robot
   EXPECT_GT(r.both_lost_weak_share, 0.5);
   EXPECT_GT(r.readings, 10000u);
+  EXPECT_GT(r.floor_survey.pairs, 100u);
+  EXPECT_GT(r.floor_survey.pooled_r, 0.5);
+  EXPECT_GT(r.floor_survey.mean_difference_db, 3.0);
+  EXPECT_TRUE(r.real.empty());
 }
 
 TEST(RadioStudies, DeterministicAndRoundTripThroughJson) {

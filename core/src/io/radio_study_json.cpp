@@ -29,6 +29,33 @@ nlohmann::json FromVector(const std::vector<double>& v) {
   return j;
 }
 
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+double Number(const nlohmann::json& j) { return j.is_null() ? kNan : j.get<double>(); }
+
+nlohmann::json StatisticsToJson(const SurveyRadioStatistics& s) {
+  return {{"scans", s.scans}, {"dual_band_aps", s.dual_band_aps}, {"pairs", s.pairs},
+          {"pooled_r", Number(s.pooled_r)}, {"median_ap_r", Number(s.median_ap_r)},
+          {"p_24_lost_given_5", Number(s.p_24_lost_given_5)}, {"p_5_lost_given_24", Number(s.p_5_lost_given_24)},
+          {"mean_difference_db", Number(s.mean_difference_db)}, {"sd_difference_db", Number(s.sd_difference_db)},
+          {"fit_ap", s.fit_ap}, {"fit_r2", Number(s.fit_r2)}};
+}
+
+SurveyRadioStatistics StatisticsFromJson(const nlohmann::json& j) {
+  SurveyRadioStatistics s;
+  s.scans = j.at("scans").get<std::size_t>();
+  s.dual_band_aps = j.at("dual_band_aps").get<std::size_t>();
+  s.pairs = j.at("pairs").get<std::size_t>();
+  s.pooled_r = Number(j.at("pooled_r"));
+  s.median_ap_r = Number(j.at("median_ap_r"));
+  s.p_24_lost_given_5 = Number(j.at("p_24_lost_given_5"));
+  s.p_5_lost_given_24 = Number(j.at("p_5_lost_given_24"));
+  s.mean_difference_db = Number(j.at("mean_difference_db"));
+  s.sd_difference_db = Number(j.at("sd_difference_db"));
+  s.fit_ap = j.at("fit_ap").get<std::string>();
+  s.fit_r2 = Number(j.at("fit_r2"));
+  return s;
+}
+
 }  // namespace
 
 nlohmann::json RadioStudiesToJson(const RadioStudyResults& r) {
@@ -62,6 +89,12 @@ nlohmann::json RadioStudiesToJson(const RadioStudyResults& r) {
                        {"sojourn_9s", FromVector(h.sojourn_9s)}, {"sojourn_3s", FromVector(h.sojourn_3s)},
                        {"moving", FromVector(h.moving)}, {"sojourn_vs_moving_r", h.sojourn_vs_moving_r},
                        {"sojourn_vs_moving_mean_abs_db", h.sojourn_vs_moving_mean_abs_db}}},
+          {"floor_survey", StatisticsToJson(r.floor_survey)},
+          {"real", [&] {
+             nlohmann::json real = nlohmann::json::array();
+             for (const auto& [label, stats] : r.real) real.push_back({{"label", label}, {"statistics", StatisticsToJson(stats)}});
+             return real;
+           }()},
           {"loss_ratio_strong_24", r.loss_ratio_strong_24},
           {"loss_ratio_strong_5", r.loss_ratio_strong_5},
           {"both_lost_weak_share", r.both_lost_weak_share},
@@ -116,6 +149,10 @@ RadioStudyResults RadioStudiesFromJson(const nlohmann::json& j, const std::strin
     r.heatmap.moving = ToVector(h.at("moving"));
     r.heatmap.sojourn_vs_moving_r = h.at("sojourn_vs_moving_r").get<double>();
     r.heatmap.sojourn_vs_moving_mean_abs_db = h.at("sojourn_vs_moving_mean_abs_db").get<double>();
+    r.floor_survey = StatisticsFromJson(j.at("floor_survey"));
+    for (const auto& entry : j.at("real")) {
+      r.real.emplace_back(entry.at("label").get<std::string>(), StatisticsFromJson(entry.at("statistics")));
+    }
     r.loss_ratio_strong_24 = j.at("loss_ratio_strong_24").get<double>();
     r.loss_ratio_strong_5 = j.at("loss_ratio_strong_5").get<double>();
     r.both_lost_weak_share = j.at("both_lost_weak_share").get<double>();

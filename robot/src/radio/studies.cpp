@@ -127,57 +127,6 @@ void RadioStudyParams::Validate() const {
   require(moving_speed_mps > 0 && moving_speed_mps <= 2, "moving_speed_mps", moving_speed_mps, "must be in (0, 2]");
 }
 
-double PearsonR(const std::vector<double>& a, const std::vector<double>& b) {
-  std::vector<std::pair<double, double>> pairs;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    if (std::isfinite(a[i]) && std::isfinite(b[i])) pairs.emplace_back(a[i], b[i]);
-  }
-  if (pairs.size() < 3) return kNan;
-  double ma = 0, mb = 0;
-  for (const auto& [x, y] : pairs) {
-    ma += x;
-    mb += y;
-  }
-  ma /= pairs.size();
-  mb /= pairs.size();
-  double sab = 0, saa = 0, sbb = 0;
-  for (const auto& [x, y] : pairs) {
-    sab += (x - ma) * (y - mb);
-    saa += (x - ma) * (x - ma);
-    sbb += (y - mb) * (y - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNan;
-}
-
-double NormalFitR2(const std::vector<double>& samples, double bin_width) {
-  if (samples.size() < 10) return kNan;
-  const double n = static_cast<double>(samples.size());
-  const double mean = std::accumulate(samples.begin(), samples.end(), 0.0) / n;
-  double var = 0;
-  for (double s : samples) var += (s - mean) * (s - mean);
-  const double sd = std::sqrt(var / (n - 1));
-  if (!(sd > 0)) return kNan;
-  const double lo = std::floor(*std::min_element(samples.begin(), samples.end()) / bin_width) * bin_width;
-  const double hi = std::ceil(*std::max_element(samples.begin(), samples.end()) / bin_width) * bin_width + bin_width;
-  const int bins = static_cast<int>(std::lround((hi - lo) / bin_width));
-  std::vector<double> density(static_cast<std::size_t>(bins), 0.0);
-  for (double s : samples) {
-    const int bin = std::clamp(static_cast<int>(std::floor((s - lo) / bin_width)), 0, bins - 1);
-    density[static_cast<std::size_t>(bin)] += 1.0 / (n * bin_width);
-  }
-  const double mean_density = std::accumulate(density.begin(), density.end(), 0.0) / bins;
-  double ss_res = 0, ss_tot = 0;
-  for (int i = 0; i < bins; ++i) {
-    // Normal probability of the bin (not the density at its centre): exact for wide bins too.
-    const double a = lo + i * bin_width, b = a + bin_width;
-    const double p = 0.5 * (std::erf((b - mean) / (sd * std::sqrt(2.0))) - std::erf((a - mean) / (sd * std::sqrt(2.0))));
-    const double fit = p / bin_width;
-    ss_res += (density[static_cast<std::size_t>(i)] - fit) * (density[static_cast<std::size_t>(i)] - fit);
-    ss_tot += (density[static_cast<std::size_t>(i)] - mean_density) * (density[static_cast<std::size_t>(i)] - mean_density);
-  }
-  return ss_tot > 0 ? 1.0 - ss_res / ss_tot : kNan;
-}
-
 RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor, const RadioParams& radio,
                                   const ScannerParams& scanner_params, const RadioStudyParams& params, Rng& rng) {
   params.Validate();
@@ -285,6 +234,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
   {
     std::vector<std::vector<double>> differences(floor.aps.size());
     std::vector<ReadingTruth> truth;
+    std::vector<Scan> survey;
     const double step = params.floor_survey_step_m;
     for (double y = step / 2; y < floor.plan.height_m; y += step) {
       for (double x = step / 2; x < floor.plan.width_m; x += step) {
@@ -292,6 +242,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
         if (!floor.map.IsFree(floor.map.CellAt(p).value_or(CellIndex{-1, -1}))) continue;
         const std::vector<Scan> scans = scanner.ScanAlong(clock_s, clock_s + 3.0, StandStill(p), 0, &truth);
         clock_s += 3.0 + step / params.moving_speed_mps;
+        survey.insert(survey.end(), scans.begin(), scans.end());
         for (std::size_t ap = 0; ap < floor.aps.size(); ++ap) {
           const Reading* a = scans.front().Find(static_cast<int>(ap), Band::k2G4);
           const Reading* b = scans.front().Find(static_cast<int>(ap), Band::k5G);
@@ -300,6 +251,7 @@ RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor
       }
     }
     losses.Add(truth, params);
+    results.floor_survey = ComputeSurveyRadioStatistics(survey, floor.aps);
     std::vector<std::size_t> order(floor.aps.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),

@@ -17,6 +17,8 @@ namespace auf::gui {
 /// Which stages a scenario run executes (later issues add survey, recovery, localization).
 struct ScenarioStages {
   bool radio_study = true;  ///< The paper's radio studies on the generated floors.
+  /// Imported run folders whose surveys are analysed beside the simulated ones (--from).
+  std::vector<std::filesystem::path> real_runs;
 };
 
 /// Runs a scenario into `out_dir`: floors (generated or loaded), APs, and the chosen stages.

@@ -12,6 +12,21 @@
 
 namespace auf {
 
+/// Radio statistics of a survey, computed the same way for simulated and real scans.
+struct SurveyRadioStatistics {
+  std::size_t scans = 0;
+  std::size_t dual_band_aps = 0;
+  std::size_t pairs = 0;                 ///< (scan, AP) where both bands were heard.
+  double pooled_r = 0.0;                 ///< Correlation of RSSI_2.4 and RSSI_5 over those pairs.
+  double median_ap_r = 0.0;              ///< Median of the per-AP correlations (APs with >= 10 pairs).
+  double p_24_lost_given_5 = 0.0;        ///< P(2.4 GHz lost | 5 GHz heard).
+  double p_5_lost_given_24 = 0.0;        ///< P(5 GHz lost | 2.4 GHz heard).
+  double mean_difference_db = 0.0;       ///< Mean of RSSI_2.4 - RSSI_5 over the pairs.
+  double sd_difference_db = 0.0;
+  std::string fit_ap;                    ///< The AP with the most pairs ...
+  double fit_r2 = 0.0;                   ///< ... and the R^2 of its band-difference normal fit (2 dB bins).
+};
+
 struct FixedLocationResult {
   std::string name;
   Point2d position_m = Point2d::Zero();
@@ -55,6 +70,9 @@ struct RadioStudyResults {
   CorridorTraceResult corridor;             ///< (b) and (d).
   std::vector<BandDifferenceResult> band_difference;  ///< (c), two APs.
   HeatmapResult heatmap;                    ///< (e).
+  SurveyRadioStatistics floor_survey;      ///< (c)'s survey, by the same rules as real surveys.
+  /// Imported real surveys analysed the same way: (label, statistics).
+  std::vector<std::pair<std::string, SurveyRadioStatistics>> real;
   double loss_ratio_strong_24 = 0.0;        ///< Single-band loss share of strong readings.
   double loss_ratio_strong_5 = 0.0;
   double both_lost_weak_share = 0.0;        ///< Share of both-band losses that were weak.

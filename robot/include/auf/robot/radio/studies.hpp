@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "auf/core/rng.hpp"
+#include "auf/core/statistics.hpp"
 #include "auf/core/types/floor_plan.hpp"
 #include "auf/core/types/grid_layers.hpp"
 #include "auf/core/types/radio_study.hpp"
@@ -40,11 +41,5 @@ struct RadioStudyParams {
 /// \throws ConfigError on bad params; PlanningError if a floor has no corridor of the length.
 RadioStudyResults RunRadioStudies(const Floor& floor, const Floor& heatmap_floor, const RadioParams& radio,
                                   const ScannerParams& scanner, const RadioStudyParams& params, Rng& rng);
-
-/// Pearson correlation over pairs where both are finite; NaN with fewer than 3 pairs.
-double PearsonR(const std::vector<double>& a, const std::vector<double>& b);
-/// R^2 of a density histogram (bins of 1 dB over the data range) against the normal density
-/// with the samples' mean and standard deviation.
-double NormalFitR2(const std::vector<double>& samples, double bin_width = 1.0);
 
 }  // namespace auf::robot

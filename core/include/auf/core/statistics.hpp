@@ -1,0 +1,24 @@
+#pragma once
+/// \file
+/// Statistics shared by studies and reports, and the radio statistics of any survey (simulated
+/// or real): how the two bands of dual-band APs relate and how often one is lost.
+
+#include <string>
+#include <vector>
+
+#include "auf/core/types/access_point.hpp"
+#include "auf/core/types/radio_study.hpp"
+#include "auf/core/types/scan.hpp"
+
+namespace auf {
+
+/// Pearson correlation over pairs where both are finite; NaN with fewer than 3 pairs.
+double PearsonR(const std::vector<double>& a, const std::vector<double>& b);
+/// R^2 of a density histogram (bins of `bin_width` over the data range) against the normal
+/// distribution with the samples' mean and standard deviation; NaN with fewer than 10 samples.
+double NormalFitR2(const std::vector<double>& samples, double bin_width = 1.0);
+
+/// \pre readings refer to APs of `aps`.
+SurveyRadioStatistics ComputeSurveyRadioStatistics(const std::vector<Scan>& scans, const ApTable& aps);
+
+}  // namespace auf
