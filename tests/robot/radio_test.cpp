@@ -161,6 +161,60 @@ TEST(RadioWorld, MultipathDiffersBetweenBandsAndFadesWithinAMetre) {
   EXPECT_LT(metre_apart / var, std::exp(-2.0) + 0.15);  // decorrelated 2 m away
 }
 
+TEST(RadioWorld, ApEventsApplyFromTheirDayOn) {
+  Rng rng(21);
+  RadioWorld world(FloorPlan{}, OneAp(Point2d(0, 0)), NoShadowing(), rng);
+  const Point2d p(10, 0);
+  const double before = world.MeanRssiDbm(0, Band::k2G4, p, 3);
+  const double day_before_event = world.MeanRssiDbm(0, Band::k2G4, p, 2);
+  ApEvent power;
+  power.ap = 0;
+  power.from_day = 3;
+  power.kind = ApEvent::Kind::kPowerChange;
+  power.power_change_db = -4.0;
+  world.AddEvents({power});
+  EXPECT_DOUBLE_EQ(world.MeanRssiDbm(0, Band::k2G4, p, 2), day_before_event);  // not before its day
+  EXPECT_DOUBLE_EQ(world.MeanRssiDbm(0, Band::k2G4, p, 3), before - 4.0);
+  ApEvent moved;
+  moved.ap = 0;
+  moved.from_day = 6;
+  moved.kind = ApEvent::Kind::kMoved;
+  moved.new_position_m = Point2d(9, 0);
+  ApEvent off;
+  off.ap = 0;
+  off.from_day = 9;
+  world.AddEvents({off, moved});
+  EXPECT_EQ(world.PositionOn(0, 5), Point2d(0, 0));
+  EXPECT_EQ(world.PositionOn(0, 6), Point2d(9, 0));
+  EXPECT_GT(world.MeanRssiDbm(0, Band::k2G4, p, 6), world.MeanRssiDbm(0, Band::k2G4, p, 5) + 10.0);
+  EXPECT_TRUE(std::isinf(world.MeanRssiDbm(0, Band::k2G4, p, 9)));
+  ASSERT_EQ(world.events().size(), 3u);
+  EXPECT_EQ(world.events().back().kind, ApEvent::Kind::kSwitchedOff);  // ordered by day
+  // A switched-off AP is never heard.
+  Scanner scanner(world, ScannerParams{}, Rng(2));
+  for (const Scan& scan : scanner.ScanAlong(0, 30, [&](double) { return Pose2d{p, 0.0}; }, 9, nullptr)) {
+    for (const Reading& r : scan.readings) EXPECT_FALSE(r.rssi_dbm.has_value());
+  }
+  ApEvent unknown;
+  unknown.ap = 5;
+  EXPECT_THROW(world.AddEvents({unknown}), ConfigError);
+}
+
+TEST(RadioWorld, RandomApEventsComeFromTheSeed) {
+  RadioParams params = NoShadowing();
+  params.ap_event_probability = 0.3;
+  Rng a(5), b(5);
+  const RadioWorld wa(FloorPlan{}, OneAp(Point2d(0, 0)), params, a), wb(FloorPlan{}, OneAp(Point2d(0, 0)), params, b);
+  ASSERT_EQ(wa.events().size(), wb.events().size());
+  EXPECT_GT(wa.events().size(), 1u);  // 20 epochs at 0.3
+  for (std::size_t i = 0; i < wa.events().size(); ++i) {
+    EXPECT_EQ(wa.events()[i].from_day, wb.events()[i].from_day);
+    EXPECT_EQ(wa.events()[i].from_day % 3, 0);
+  }
+  Rng c(5);
+  EXPECT_TRUE(RadioWorld(FloorPlan{}, OneAp(Point2d(0, 0)), NoShadowing(), c).events().empty());  // default: none
+}
+
 TEST(RadioWorld, RejectsBadParamsAndApsWithoutPosition) {
   RadioParams bad;
   bad.band[1].random_loss_probability = 1.5;

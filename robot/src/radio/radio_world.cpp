@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "auf/core/error.hpp"
@@ -50,6 +51,8 @@ void RadioParams::Validate() const {
   Require(abnormal_share >= 0 && abnormal_share < 0.5, "abnormal_share", abnormal_share, "must be in [0, 0.5)");
   Require(abnormal_burst_mean_s > 0, "abnormal_burst_mean_s", abnormal_burst_mean_s, "must be > 0");
   Require(abnormal_min_db >= 0 && abnormal_max_db >= abnormal_min_db, "abnormal_max_db", abnormal_max_db, "must be >= abnormal_min_db >= 0");
+  Require(ap_event_probability >= 0 && ap_event_probability <= 1, "ap_event_probability", ap_event_probability, "must be in [0, 1]");
+  Require(ap_event_epochs >= 0 && ap_event_epochs <= 1000, "ap_event_epochs", ap_event_epochs, "must be in [0, 1000]");
   Require(day_shift_min_db >= 0 && day_shift_max_db >= day_shift_min_db, "day_shift_max_db", day_shift_max_db, "must be >= day_shift_min_db >= 0");
 }
 
@@ -87,17 +90,64 @@ RadioWorld::RadioWorld(const FloorPlan& plan, const ApTable& aps, const RadioPar
         CorrelatedField(params_.multipath_decorrelation_m, params_.shadowing_terms, ap_rng)};
     fields_.push_back({std::move(common), std::move(band_only), std::move(multipath)});
   }
+  if (params_.ap_event_probability > 0.0) {
+    Rng event_rng = rng.Fork("ap-events");
+    for (int epoch = 1; epoch <= params_.ap_event_epochs; ++epoch) {
+      for (std::size_t i = 0; i < aps_.size(); ++i) {
+        if (!event_rng.Bernoulli(params_.ap_event_probability)) continue;
+        ApEvent event;
+        event.ap = static_cast<int>(i);
+        event.from_day = 3 * epoch;
+        const auto kind = event_rng.UniformInt(0, 2);
+        if (kind == 0) {
+          event.kind = ApEvent::Kind::kSwitchedOff;
+        } else if (kind == 1) {
+          event.kind = ApEvent::Kind::kMoved;
+          const double angle = event_rng.Uniform(0.0, 2.0 * M_PI), distance = event_rng.Uniform(3.0, 8.0);
+          event.new_position_m = PositionOn(event.ap, event.from_day) + distance * Point2d(std::cos(angle), std::sin(angle));
+        } else {
+          event.kind = ApEvent::Kind::kPowerChange;
+          const double magnitude = event_rng.Uniform(2.0, 6.0);
+          event.power_change_db = event_rng.Bernoulli(0.5) ? magnitude : -magnitude;
+        }
+        AddEvents({event});
+      }
+    }
+  }
 }
 
-int RadioWorld::WallsCrossed(int ap, const Point2d& point_m) const {
-  const Point2d& from = *aps_[static_cast<std::size_t>(ap)].position_m;
+void RadioWorld::AddEvents(const std::vector<ApEvent>& events) {
+  for (const ApEvent& e : events) {
+    if (e.ap < 0 || static_cast<std::size_t>(e.ap) >= aps_.size()) {
+      throw ConfigError("AP event: ap = " + std::to_string(e.ap) + ": no such access point (" +
+                        std::to_string(aps_.size()) + " on the floor)");
+    }
+    if (e.from_day < 0) throw ConfigError("AP event: from_day = " + std::to_string(e.from_day) + ": must be >= 0");
+    if (!std::isfinite(e.power_change_db) || !e.new_position_m.allFinite()) {
+      throw ConfigError("AP event of '" + aps_[static_cast<std::size_t>(e.ap)].name + "': values must be finite");
+    }
+    events_.push_back(e);
+  }
+  std::stable_sort(events_.begin(), events_.end(), [](const ApEvent& a, const ApEvent& b) { return a.from_day < b.from_day; });
+}
+
+Point2d RadioWorld::PositionOn(int ap, int day) const {
+  Point2d position = *aps_[static_cast<std::size_t>(ap)].position_m;
+  for (const ApEvent& e : events_) {
+    if (e.ap == ap && e.from_day <= day && e.kind == ApEvent::Kind::kMoved) position = e.new_position_m;
+  }
+  return position;
+}
+
+int RadioWorld::WallsCrossed(int ap, const Point2d& point_m, int day) const {
+  const Point2d from = PositionOn(ap, day);
   int crossings = 0;
   for (const WallSegment& wall : plan_.walls) crossings += Crosses(from, point_m, wall.a_m, wall.b_m) ? 1 : 0;
   return crossings;
 }
 
-double RadioWorld::WallLossDb(int ap, Band band, const Point2d& point_m) const {
-  const Point2d& from = *aps_[static_cast<std::size_t>(ap)].position_m;
+double RadioWorld::WallLossDb(int ap, Band band, const Point2d& point_m, int day) const {
+  const Point2d from = PositionOn(ap, day);
   const BandRadioParams& p = params_.band[static_cast<std::size_t>(BandIndex(band))];
   double loss = 0.0;
   for (const WallSegment& wall : plan_.walls) {
@@ -136,8 +186,15 @@ double RadioWorld::DayShiftDb(int ap, Band band, int day) const {
 double RadioWorld::MeanRssiDbm(int ap, Band band, const Point2d& point_m, int day) const {
   const AccessPoint& a = aps_[static_cast<std::size_t>(ap)];
   const BandRadioParams& p = params_.band[static_cast<std::size_t>(BandIndex(band))];
+  double event_power_db = 0.0;
+  for (const ApEvent& e : events_) {
+    if (e.ap != ap || e.from_day > day) continue;
+    if (e.kind == ApEvent::Kind::kSwitchedOff) return -std::numeric_limits<double>::infinity();
+    if (e.kind == ApEvent::Kind::kPowerChange) event_power_db += e.power_change_db;
+  }
+  const Point2d position = PositionOn(ap, day);
   const double dh = a.height_m.value_or(params_.ap_height_m) - params_.receiver_height_m;
-  const double d = std::max(0.5, std::hypot((point_m - *a.position_m).norm(), dh));
+  const double d = std::max(0.5, std::hypot((point_m - position).norm(), dh));
   const double bp = params_.breakpoint_m;
   const double path_loss = 40.05 + 20.0 * std::log10(p.frequency_ghz / 2.4) + 20.0 * std::log10(std::min(d, bp)) +
                            (d > bp ? 35.0 * std::log10(d / bp) : 0.0);
@@ -145,7 +202,7 @@ double RadioWorld::MeanRssiDbm(int ap, Band band, const Point2d& point_m, int da
   const double rho = params_.band_shadowing_correlation;
   const double shadow = band == Band::k2G4 ? f.common(point_m)
                                            : rho * f.common(point_m) + std::sqrt(1.0 - rho * rho) * f.band_only(point_m);
-  double value = p.tx_power_dbm + p.ap_antenna_gain_dbi - path_loss - WallLossDb(ap, band, point_m) +
+  double value = p.tx_power_dbm + event_power_db + p.ap_antenna_gain_dbi - path_loss - WallLossDb(ap, band, point_m, day) +
                  params_.shadowing_sigma_db * shadow +
                  params_.multipath_sigma_db * f.multipath[static_cast<std::size_t>(BandIndex(band))](point_m);
   if (day != 0) {

@@ -70,7 +70,22 @@ struct RadioParams {
   double day_shift_min_db = 1.0, day_shift_max_db = 4.0;
   double day_band_shift_sigma_db = 0.5;
   double day_spatial_sigma_db = 0.7;
+  /// Random AP events drawn from the seed: probability per AP and three-day epoch that the AP
+  /// is switched off, moved by 3-8 m or changes power by 2-6 dB (one of the three, equally
+  /// likely). 0 = none (default); explicit events are given to RadioWorld::SetEvents.
+  double ap_event_probability = 0.0;
+  int ap_event_epochs = 20;             ///< Epochs for which random events are drawn (60 days).
   void Validate() const;  ///< Throws ConfigError naming the field.
+};
+
+/// A change to an AP from a survey day on, for maintenance scenarios.
+struct ApEvent {
+  enum class Kind { kSwitchedOff, kMoved, kPowerChange };
+  int ap = 0;                 ///< Index into the floor's AP table.
+  int from_day = 0;           ///< First survey day the change applies to.
+  Kind kind = Kind::kSwitchedOff;
+  Point2d new_position_m = Point2d::Zero();  ///< kMoved: where the AP is now.
+  double power_change_db = 0.0;              ///< kPowerChange: added to both bands.
 };
 
 /// A spatially correlated zero-mean unit-variance Gaussian field with exponential covariance
@@ -91,12 +106,21 @@ class RadioWorld {
   /// \pre every AP has a position. \throws ConfigError on bad params or an AP without position.
   RadioWorld(const FloorPlan& plan, const ApTable& aps, const RadioParams& params, Rng& rng);
 
-  /// Noise-free mean RSSI of a radio at a point on a survey day, dBm (no quantisation, no loss).
+  /// Noise-free mean RSSI of a radio at a point on a survey day, dBm (no quantisation, no loss);
+  /// -infinity while the AP is switched off.
   double MeanRssiDbm(int ap, Band band, const Point2d& point_m, int day = 0) const;
-  /// Summed wall loss along the straight line from the AP to the point, dB (capped).
-  double WallLossDb(int ap, Band band, const Point2d& point_m) const;
-  /// Walls crossed by the straight line from the AP to the point.
-  int WallsCrossed(int ap, const Point2d& point_m) const;
+  /// Summed wall loss along the straight line from the AP (where it is on `day`) to the point, dB.
+  double WallLossDb(int ap, Band band, const Point2d& point_m, int day = 0) const;
+  /// Walls crossed by the straight line from the AP (where it is on `day`) to the point.
+  int WallsCrossed(int ap, const Point2d& point_m, int day = 0) const;
+
+  /// Adds explicit AP events (on top of random ones from the seed). \throws ConfigError for an
+  /// unknown AP, a negative day or a non-finite value.
+  void AddEvents(const std::vector<ApEvent>& events);
+  /// Every event in force, explicit and random, ordered by day.
+  const std::vector<ApEvent>& events() const { return events_; }
+  /// Where the AP is on a day.
+  Point2d PositionOn(int ap, int day) const;
 
   const ApTable& aps() const { return aps_; }
   const FloorPlan& plan() const { return plan_; }
@@ -121,6 +145,7 @@ class RadioWorld {
   RadioParams params_;
   std::uint64_t day_seed_;
   std::vector<ApFields> fields_;
+  std::vector<ApEvent> events_;
   mutable std::mutex day_mutex_;
   mutable std::map<int, std::unique_ptr<DayState>> days_;
 };
