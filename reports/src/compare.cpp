@@ -4,10 +4,13 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 
 #include "auf/core/error.hpp"
+#include "auf/render/chart.hpp"
+#include "auf/render/ticks.hpp"
 #include "auf/reports/html.hpp"
 #include "auf/reports/report.hpp"
 
@@ -32,6 +35,12 @@ td.up { color: #b72020; } td.down { color: #005ebe; }
 std::string Number(double v) {
   std::ostringstream out;
   out << std::setprecision(6) << v;
+  return out.str();
+}
+
+std::string Metres(double v) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << v;
   return out.str();
 }
 
@@ -115,9 +124,57 @@ Comparison CompareRuns(const std::vector<ComparedRun>& runs) {
        << " metrics differ from " << HtmlEscape(runs[0].label) << ". Keys under <code>compute.</code> are measured "
        << "times and differ between any two runs.</p>\n";
 
-  // Localization CDFs overlaid: available once the runs carry localization errors.
-  html << "<h2 id=\"cdfs\">Localization error CDFs</h2>\n<p class=\"note\">No run in this comparison has "
-       << "localization results yet: localization has not run, so there is no CDF to overlay.</p>\n";
+  // Localization CDFs of every run overlaid, one chart per (floor, database, algorithm), on
+  // shared axes: errors from 0 to the largest of any run.
+  html << "<h2 id=\"cdfs\">Localization error CDFs</h2>\n";
+  std::vector<std::vector<ErrorSamples>> errors;
+  std::vector<std::string> keys_in_order;
+  double max_error_m = 0.0;
+  for (const ComparedRun& r : runs) {
+    errors.push_back(r.run->database->ReadErrorSamples());
+    for (const ErrorSamples& g : errors.back()) {
+      const std::string key = g.floor + "/" + g.database + "/" + g.algorithm;
+      if (std::find(keys_in_order.begin(), keys_in_order.end(), key) == keys_in_order.end()) keys_in_order.push_back(key);
+      for (double e : g.errors_m) max_error_m = std::max(max_error_m, e);
+    }
+  }
+  if (keys_in_order.empty()) {
+    html << "<p class=\"note\">No run in this comparison has localization results: localization has not run, "
+         << "so there is no CDF to overlay.</p>\n";
+  }
+  for (const std::string& key : keys_in_order) {
+    render::ChartSpec spec;
+    spec.title = key;
+    spec.x.label = "Error [m]";
+    spec.y.label = "CDF";
+    spec.x.min = 0.0;
+    spec.x.max = render::NiceTicks(0.0, std::max(1.0, max_error_m)).hi;
+    spec.y.min = 0.0;
+    spec.y.max = 1.0;
+    spec.width_px = 640;
+    spec.height_px = 380;
+    std::ostringstream stats;
+    stats << "<table><tr><th>run</th><th class=\"num\">n</th><th class=\"num\">mean [m]</th><th class=\"num\">median [m]</th>"
+          << "<th class=\"num\">p80 [m]</th><th class=\"num\">max [m]</th></tr>";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      for (const ErrorSamples& g : errors[i]) {
+        if (g.floor + "/" + g.database + "/" + g.algorithm != key) continue;
+        render::Series cdf = render::EmpiricalCdf(g.errors_m, runs[i].label);
+        cdf.color = render::Categorical(i);
+        spec.series.push_back(cdf);
+        const double mean = g.errors_m.empty() ? 0.0 : std::accumulate(g.errors_m.begin(), g.errors_m.end(), 0.0) / g.errors_m.size();
+        stats << "<tr><td>" << HtmlEscape(runs[i].label) << "</td><td class=\"num\">" << g.errors_m.size()
+              << "</td><td class=\"num\">" << Metres(mean) << "</td><td class=\"num\">" << Metres(render::Percentile(g.errors_m, 50))
+              << "</td><td class=\"num\">" << Metres(render::Percentile(g.errors_m, 80)) << "</td><td class=\"num\">"
+              << Metres(*std::max_element(g.errors_m.begin(), g.errors_m.end())) << "</td></tr>";
+      }
+    }
+    stats << "</table>";
+    std::string id = "cdf-" + key;
+    std::replace(id.begin(), id.end(), '/', '-');
+    html << "<h3 id=\"" << HtmlEscape(id) << "\">" << HtmlEscape(key) << "</h3><img alt=\"" << HtmlEscape(key)
+         << "\" src=\"" << DataUri("image/png", render::EncodePng(render::RenderChart(spec))) << "\">" << stats.str() << "\n";
+  }
 
   // Figures side by side, in the paper's order.
   html << "<h2 id=\"figures\">Figures</h2>\n";

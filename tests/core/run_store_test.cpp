@@ -92,6 +92,9 @@ TEST(RunStore, CommittedRunReadsBackEqual) {
     db.Set(1, 0, Band::k5G, -66.25, Provenance::kRecoveredDualBand);
     writer.database().WriteDatabase({"3F", "raw", db});
     writer.metrics().Set("floor.3F.aps", 2);
+    writer.database().WriteErrorSamples({"3F", "auf", "knn_pf", {1.5, 0.25, 3.0}});
+    writer.database().WriteErrorSamples({"3F", "baseline", "knn_pf", {2.0}});
+    EXPECT_THROW(writer.database().WriteErrorSamples({"3F", "x", "knn", {NAN}}), InternalError);
     writer.manifest()["seed"] = 7;
     writer.RecordTiming("floor.3F", 0.01);
     EXPECT_FALSE(fs::exists(run_dir));  // not visible before Commit
@@ -122,6 +125,11 @@ TEST(RunStore, CommittedRunReadsBackEqual) {
   EXPECT_TRUE(std::isnan(dbs[0].database.rssi_dbm(0, 1, Band::k2G4)));
   EXPECT_EQ(run.database->ReadMetrics().values(), run.metrics.values());
   EXPECT_EQ(run.database->TableCounts().at("readings"), 12);
+  const auto errors = run.database->ReadErrorSamples();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], (ErrorSamples{"3F", "auf", "knn_pf", {1.5, 0.25, 3.0}}));
+  EXPECT_EQ(errors[1].database, "baseline");
+  EXPECT_EQ(run.database->TableCounts().at("localization_errors"), 4);
 }
 
 TEST(RunStore, FailedRunLeavesEarlierRunUntouchedAndNoStagingFolder) {

@@ -70,6 +70,37 @@ TEST(MapView, FieldUsesTheFixedColourScale) {
   EXPECT_NEAR(image.Pixel(x, y)[2], expected.b, 1);
 }
 
+TEST(MapView, RegionsAreColouredWithDarkBoundaries) {
+  const OccupancyGrid map = Room();
+  RegionLabels regions;
+  regions.geometry = GridGeometry{20, 10, 1.0, Point2d(0, 0)};
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 20; ++c) regions.labels.push_back(c < 10 ? 1 : 2);
+  }
+  MapViewSpec spec;
+  spec.map = &map;
+  spec.width_px = 600;
+  spec.regions = MapRegions{&regions};
+  const Image image = RenderMapView(spec);
+  const double scale = (600 - 62 - 24.0) / 20.0;
+  auto pixel = [&](double x, double y) { return image.Pixel(static_cast<int>(62 + x * scale), static_cast<int>(14 + (10 - y) * scale)); };
+  // Inside region 1: white blended with its colour at the layer's opacity.
+  const Rgba c1 = RegionColor(0);
+  const std::uint8_t* inside = pixel(5, 8);
+  EXPECT_NEAR(inside[0], 255 + (c1.r - 255) * 0.6, 2);
+  EXPECT_NEAR(inside[1], 255 + (c1.g - 255) * 0.6, 2);
+  // Region 2 has another colour, and the border between them is darker than both.
+  const std::uint8_t* other = pixel(15, 8);
+  EXPECT_GT(std::abs(inside[0] - other[0]) + std::abs(inside[1] - other[1]) + std::abs(inside[2] - other[2]), 30);
+  const int border_x = static_cast<int>(62 + 10 * scale);
+  int darkest = 255 * 3;
+  for (int dx = -2; dx <= 2; ++dx) {
+    const std::uint8_t* p = image.Pixel(border_x + dx, static_cast<int>(14 + 2 * scale));
+    darkest = std::min(darkest, p[0] + p[1] + p[2]);
+  }
+  EXPECT_LT(darkest, inside[0] + inside[1] + inside[2] - 100);
+}
+
 TEST(MapView, NeedsAMap) {
   MapViewSpec spec;
   EXPECT_THROW(RenderMapView(spec), InternalError);

@@ -59,6 +59,26 @@ TEST(Compare, FiguresSideBySideAndMissingOnesSaySo) {
   }
 }
 
+TEST(Compare, OverlaysTheLocalizationCdfsOfEveryRunWithTheirStatistics) {
+  TempDir dir;
+  for (const char* name : {"a", "b"}) {
+    RunWriter writer(dir / name);
+    writer.database().WriteErrorSamples({"3F", "auf", "knn_pf", name[0] == 'a' ? std::vector<double>{1, 2, 3, 4}
+                                                                                 : std::vector<double>{2, 4, 6, 8, 10}});
+    if (name[0] == 'b') writer.database().WriteErrorSamples({"3F", "baseline", "bayes", {1.0, 1.5}});
+    writer.Commit();
+  }
+  const RunFolder a(dir / "a"), b(dir / "b");
+  const Comparison c = CompareRuns({{"a", &a}, {"b", &b}});
+  EXPECT_NE(c.html.find("id=\"cdf-3F-auf-knn_pf\""), std::string::npos);
+  EXPECT_NE(c.html.find("id=\"cdf-3F-baseline-bayes\""), std::string::npos);
+  EXPECT_EQ(c.html.find("localization has not run"), std::string::npos);
+  // Statistics per run: a has mean 2.5, median 2.5, max 4; b has mean 6, median 6, max 10.
+  EXPECT_NE(c.html.find("<td>a</td><td class=\"num\">4</td><td class=\"num\">2.50</td><td class=\"num\">2.50</td>"), std::string::npos);
+  EXPECT_NE(c.html.find("<td>b</td><td class=\"num\">5</td><td class=\"num\">6.00</td><td class=\"num\">6.00</td>"), std::string::npos);
+  EXPECT_NE(c.html.find("<td class=\"num\">10.00</td></tr>"), std::string::npos);
+}
+
 TEST(Compare, NeedsTwoRuns) {
   TempDir dir;
   const RunFolder a(MakeRun(dir, "a", 1, 1, false));

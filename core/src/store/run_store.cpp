@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -51,13 +52,15 @@ CREATE TABLE db_values(database_id INTEGER NOT NULL REFERENCES databases(id),
                        location_idx INTEGER NOT NULL, ap_idx INTEGER NOT NULL,
                        band TEXT NOT NULL, rssi_dbm REAL, provenance TEXT NOT NULL,
                        PRIMARY KEY(database_id, location_idx, ap_idx, band)) WITHOUT ROWID;
+CREATE TABLE localization_errors(id INTEGER PRIMARY KEY, floor TEXT NOT NULL, database TEXT NOT NULL,
+                                 algorithm TEXT NOT NULL, error_m REAL NOT NULL CHECK (error_m >= 0));
 CREATE TABLE metrics(key TEXT PRIMARY KEY, value REAL NOT NULL);
 CREATE TABLE timings(stage TEXT PRIMARY KEY, seconds REAL NOT NULL);
 )sql";
 
 constexpr const char* kTables[] = {"scenario", "floors",       "access_points", "surveys",
                                    "trajectory", "scans",      "readings",      "databases",
-                                   "db_locations", "db_values", "metrics",      "timings"};
+                                   "db_locations", "db_values", "localization_errors", "metrics", "timings"};
 
 class Statement {
  public:
@@ -346,6 +349,32 @@ void RunDatabase::WriteDatabase(const StoredDatabase& stored) {
 void RunDatabase::WriteMetrics(const Metrics& metrics) {
   Statement insert(db_, "INSERT OR REPLACE INTO metrics(key, value) VALUES (?, ?)", label_);
   for (const auto& [key, v] : metrics.values()) insert.Bind(1, std::string_view(key)).Bind(2, v).Run();
+}
+
+void RunDatabase::WriteErrorSamples(const ErrorSamples& samples) {
+  Statement insert(db_, "INSERT INTO localization_errors(floor, database, algorithm, error_m) VALUES (?, ?, ?, ?)", label_);
+  for (double e : samples.errors_m) {
+    AUF_CHECK(std::isfinite(e) && e >= 0.0) << "localization error " << e;
+    insert.Bind(1, std::string_view(samples.floor)).Bind(2, std::string_view(samples.database))
+        .Bind(3, std::string_view(samples.algorithm)).Bind(4, e).Run();
+  }
+}
+
+std::vector<ErrorSamples> RunDatabase::ReadErrorSamples() const {
+  std::vector<ErrorSamples> groups;
+  Statement query(db_, "SELECT floor, database, algorithm, error_m FROM localization_errors ORDER BY id", label_);
+  while (query.Step()) {
+    const std::string floor = query.Text(0), database = query.Text(1), algorithm = query.Text(2);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const ErrorSamples& g) {
+      return g.floor == floor && g.database == database && g.algorithm == algorithm;
+    });
+    if (it == groups.end()) {
+      groups.push_back({floor, database, algorithm, {}});
+      it = groups.end() - 1;
+    }
+    it->errors_m.push_back(query.Real(3));
+  }
+  return groups;
 }
 
 void RunDatabase::WriteTiming(const std::string& stage, double seconds) {

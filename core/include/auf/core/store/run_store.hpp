@@ -4,7 +4,7 @@
 ///
 ///   run.sqlite     SQLite, versioned schema (see kRunSchemaVersion and run_store.cpp):
 ///                  scenario, floors, access points, surveys, trajectories, scans, readings,
-///                  fingerprint databases with provenance, metrics, timings
+///                  fingerprint databases with provenance, localization errors, metrics, timings
 ///   manifest.json  effective parameters, seed, program version, input file hashes, timings
 ///   metrics.json   flat dotted keys (Metrics)
 ///   floors/        per floor: ROS map (yaml + pgm) and the AP table CSV
@@ -22,6 +22,7 @@
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/store/metrics.hpp"
 #include "auf/core/types/access_point.hpp"
+#include "auf/core/types/error_samples.hpp"
 #include "auf/core/types/fingerprint_database.hpp"
 #include "auf/core/types/occupancy_grid.hpp"
 #include "auf/core/types/survey.hpp"
@@ -66,6 +67,8 @@ class RunDatabase {
   std::int64_t WriteSurvey(const Survey& survey);
   void WriteDatabase(const StoredDatabase& database);
   void WriteMetrics(const Metrics& metrics);
+  /// \pre every error finite and >= 0.
+  void WriteErrorSamples(const ErrorSamples& samples);
   void WriteTiming(const std::string& stage, double seconds);
 
   int schema_version() const;
@@ -73,6 +76,8 @@ class RunDatabase {
   std::vector<Survey> ReadSurveys() const;
   std::vector<StoredDatabase> ReadDatabases() const;
   Metrics ReadMetrics() const;
+  /// Every error group, in the order written.
+  std::vector<ErrorSamples> ReadErrorSamples() const;
   /// Row counts of every table, for `auf info`.
   std::map<std::string, std::int64_t> TableCounts() const;
 
