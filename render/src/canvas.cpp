@@ -166,7 +166,6 @@ void Canvas::DrawImage(const Image& image, double x, double y) {
 
 void DrawColorBar(Canvas& canvas, double x, double y, double width, double height,
                   const ColorMap& colormap, double lo, double hi, const std::string& label) {
-  constexpr Rgba kInk{34, 34, 34, 255};
   for (int i = 0; i < static_cast<int>(height); ++i) {
     canvas.FillRect(x, y + i, width, 1.0, colormap.At(1.0 - (i + 0.5) / height));
   }

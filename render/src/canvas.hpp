@@ -13,6 +13,9 @@
 
 namespace auf::render::detail {
 
+/// Text, axes and frames of every figure.
+inline constexpr Rgba kInk{34, 34, 34, 255};
+
 enum class HAlign { kLeft, kCenter, kRight };
 enum class VAlign { kTop, kMiddle, kBaseline, kBottom };
 

@@ -12,12 +12,12 @@
 namespace auf::render {
 
 using detail::Canvas;
+using detail::kInk;
 using detail::HAlign;
 using detail::VAlign;
 
 namespace {
 
-constexpr Rgba kInk{34, 34, 34, 255};
 constexpr Rgba kGridColor{225, 225, 225, 255};
 constexpr Rgba kMutedInk{90, 90, 90, 255};
 constexpr double kTitlePx = 17, kLabelPx = 14, kTickPx = 12.5, kLegendPx = 12.5;

@@ -16,6 +16,7 @@
 namespace auf::render {
 
 using detail::Canvas;
+using detail::kInk;
 using detail::HAlign;
 using detail::VAlign;
 
@@ -24,7 +25,6 @@ namespace {
 using Mat4 = Eigen::Matrix4d;
 using Vec3 = Eigen::Vector3d;
 
-constexpr Rgba kInk{34, 34, 34, 255};
 
 Mat4 Perspective(double fov_y_rad, double aspect, double near_m, double far_m) {
   const double f = 1.0 / std::tan(fov_y_rad / 2);

@@ -10,12 +10,12 @@
 namespace auf::render {
 
 using detail::Canvas;
+using detail::kInk;
 using detail::HAlign;
 using detail::VAlign;
 
 namespace {
 
-constexpr Rgba kInk{34, 34, 34, 255};
 constexpr double kFreeGray = 255, kUnknownGray = 222, kWallGray = 45;
 
 void Blend(double* rgb, const Rgba& color, double alpha) {
