@@ -1,9 +1,11 @@
 # auf_robot: the simulated world and the robot (map discovery, inflation, segmentation, grid
 # layout, coverage paths, motion and energy; later issues add them stage by stage).
 add_library(auf_robot
+  src/inflation/inflation.cpp
   src/radio/radio_world.cpp
   src/radio/scanner.cpp
   src/radio/studies.cpp
+  src/segmentation/free_space.cpp
   src/world/ap_placement.cpp
   src/world/floor_generator.cpp
 )
