@@ -5,6 +5,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "grid_cv.hpp"
 
 namespace auf::robot {
 
@@ -22,10 +23,7 @@ InflatedMap InflateMap(const OccupancyGrid& map, const InflationParams& params, 
   AUF_CHECK(!map.empty()) << "empty map";
   const int w = map.width_cells(), h = map.height_cells();
   const double res = map.resolution_m();
-  cv::Mat free_mask(h, w, CV_8U);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) free_mask.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 255 : 0;
-  }
+  cv::Mat free_mask = detail::FreeMask(map);
   // Speckle: free components too small to matter are treated as obstacles.
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(free_mask, labels, stats, centroids, 8, CV_32S);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "grid_cv.hpp"
 
 namespace auf::robot {
 
@@ -19,10 +20,7 @@ ScalarField ComputeFreeSpaceImage(const OccupancyGrid& map, const FreeSpaceParam
   AUF_CHECK(!map.empty()) << "empty map";
   const int w = map.width_cells(), h = map.height_cells();
   const double res = map.resolution_m();
-  cv::Mat free_mask(h, w, CV_8U);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) free_mask.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 255 : 0;
-  }
+  cv::Mat free_mask = detail::FreeMask(map);
   // Clearance of every cell centre (distance to the nearest non-free cell), in cells. Comparisons
   // stay in cells with a small tolerance: float metres would decide boundary cells by rounding.
   constexpr double kToleranceCells = 1e-3;
