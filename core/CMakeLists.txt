@@ -18,6 +18,7 @@ add_library(auf_core
   src/io/atomic_file.cpp
   src/io/map_io.cpp
   src/io/radio_study_json.cpp
+  src/io/raster_image_io.cpp
   src/io/scan_logs.cpp
   src/io/scenario_yaml.cpp
   src/io/text_table.cpp

@@ -13,6 +13,7 @@
 #include "auf/core/version.hpp"
 #include "auf/gui/image_diff_command.hpp"
 #include "auf/gui/pipeline.hpp"
+#include "auf/gui/segment_command.hpp"
 #include "progress_bar.hpp"
 
 namespace {
@@ -138,6 +139,26 @@ int main(int argc, char** argv) {
                          "File mode: diff PNG to write. Folder mode: HTML summary (default image-diff-report.html)");
   image_diff->add_flag("--update", diff_request.update, "Folder mode: overwrite failing and new baselines with the actual PNGs");
 
+  // auf segment
+  auto* segment = app.add_subcommand("segment", "Segment a map into regions (MAORIS as in AuF) and write a 16-bit label PNG");
+  auf::gui::SegmentRequest segment_request;
+  std::string segment_map, segment_labels, segment_overlay, segment_gt;
+  segment->add_option("map", segment_map, "Map: map_server YAML, or PNG/PGM (free if gray >= 250)")->required();
+  segment->add_option("--resolution", segment_request.resolution_m, "Metres per pixel of an image without YAML")
+      ->capture_default_str();
+  segment->add_option("--labels", segment_labels, "Label PNG to write (16-bit: 0 = no region, 1..N)")->required();
+  segment->add_option("--overlay", segment_overlay, "Coloured overlay PNG to write");
+  segment->add_option("--gt", segment_gt, "Ground truth (ipa gray rooms or ROSE2 colours): print the evaluation");
+
+  // auf segment-eval
+  auto* segment_eval = app.add_subcommand("segment-eval", "Segment a folder of maps with ground truth and print the scores");
+  std::string eval_dir, eval_csv;
+  double eval_resolution = 0.05;
+  segment_eval->add_option("maps", eval_dir, "Folder: ipa layout, ROSE2 layout (maps/, gt_colored/), or sets of them")
+      ->required();
+  segment_eval->add_option("--resolution", eval_resolution, "Metres per pixel of the images")->capture_default_str();
+  segment_eval->add_option("--csv", eval_csv, "Per-map CSV to write");
+
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
   std::string info_run;
@@ -198,6 +219,16 @@ int main(int argc, char** argv) {
     } else if (*report) {
       const auto html = auf::gui::ReportRun(report_run, report_out);
       std::printf("report: %s\n", std::filesystem::absolute(html).string().c_str());
+    } else if (*segment) {
+      segment_request.map = segment_map;
+      segment_request.labels = segment_labels;
+      segment_request.overlay = segment_overlay;
+      segment_request.ground_truth = segment_gt;
+      auf::gui::RunSegment(segment_request, std::cout);
+    } else if (*segment_eval) {
+      std::optional<std::filesystem::path> csv;
+      if (!eval_csv.empty()) csv = eval_csv;
+      auf::gui::RunSegmentEval(eval_dir, eval_resolution, {}, std::cout, csv);
     } else if (*info) {
       std::cout << auf::gui::DescribeRun(info_run);
     }

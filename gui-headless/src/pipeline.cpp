@@ -18,7 +18,10 @@
 #include "auf/core/types/floor_plan.hpp"
 #include "auf/core/version.hpp"
 #include "auf/core/io/radio_study_json.hpp"
+#include "auf/core/io/raster_image_io.hpp"
+#include "auf/robot/inflation/inflation.hpp"
 #include "auf/robot/radio/studies.hpp"
+#include "auf/robot/segmentation/maoris.hpp"
 #include "auf/robot/world/ap_placement.hpp"
 #include "auf/robot/world/floor_generator.hpp"
 #include "auf/reports/compare.hpp"
@@ -48,6 +51,59 @@ void StoreFloor(RunWriter& writer, const std::string& name, const OccupancyGrid&
   WriteApTableCsv(table, aps);
   WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_aps.csv"), table.str());
   writer.database().WriteFloor(StoredFloor{name, map, aps});
+}
+
+/// Labels folded into 1..65535 for a 16-bit PNG (zone ids of the grouping stage can exceed it;
+/// the figures only need neighbours to differ, which folding by a large modulus keeps).
+RegionLabels FoldTo16Bit(RegionLabels labels) {
+  for (std::int32_t& id : labels.labels) {
+    if (id > 65535) id = 1 + (id - 1) % 65535;
+  }
+  return labels;
+}
+
+/// AuF initialization on one floor (paper Fig. 2 b-f): inflation by the robot's size, then the
+/// MAORIS segmentation of the reachable free space. Stage layers go to floors/ for the report:
+/// NAME_inflated.yaml/.pgm, NAME_free_space_mm.png (16-bit, millimetres) and
+/// NAME_regions_{grouped,ripples,final}.png (16-bit labels).
+void SegmentFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const OccupancyGrid& map) {
+  Stopwatch watch;
+  const robot::InflationParams inflation_params;
+  const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
+  OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
+  std::size_t reachable_cells = 0;
+  for (std::size_t i = 0; i < inflated.free.size(); ++i) {
+    if (inflated.free[i]) {
+      reachable.cells()[i] = OccupancyGrid::kFree;
+      ++reachable_cells;
+    }
+  }
+  const robot::SegmentationParams params;
+  const robot::SegmentationResult result = robot::SegmentMap(reachable, params);
+  const fs::path dir = writer.staging_dir() / "floors";
+  WriteRosMap(reachable, dir / (name + "_inflated.yaml"));
+  RegionLabels free_space_mm;
+  free_space_mm.geometry = result.free_space_m.geometry;
+  free_space_mm.labels.resize(result.free_space_m.values.size());
+  for (std::size_t i = 0; i < free_space_mm.labels.size(); ++i) {
+    free_space_mm.labels[i] = static_cast<std::int32_t>(std::lround(std::min(65.535, result.free_space_m.values[i]) * 1000.0));
+  }
+  WriteLabelPng(free_space_mm, dir / (name + "_free_space_mm.png"));
+  WriteLabelPng(FoldTo16Bit(result.grouped), dir / (name + "_regions_grouped.png"));
+  WriteLabelPng(FoldTo16Bit(result.ripples_removed), dir / (name + "_regions_ripples.png"));
+  WriteLabelPng(FoldTo16Bit(result.regions), dir / (name + "_regions_final.png"));
+  const double cell_m2 = map.resolution_m() * map.resolution_m();
+  const std::string prefix = "segmentation." + name;
+  metrics.Set(prefix + ".regions", result.region_count);
+  metrics.Set(prefix + ".zones_grouped", robot::CountRegions(result.grouped));
+  metrics.Set(prefix + ".zones_after_ripples", robot::CountRegions(result.ripples_removed));
+  metrics.Set(prefix + ".zones_merged", robot::CountRegions(result.merged));
+  metrics.Set("inflation." + name + ".reachable_area_m2", static_cast<double>(reachable_cells) * cell_m2);
+  metrics.Set("inflation." + name + ".removed_islands", static_cast<double>(inflated.removed_islands));
+  metrics.Set("inflation." + name + ".radius_m", inflation_params.robot_radius_m + inflation_params.safety_margin_m);
+  const double seconds = watch.Seconds();
+  metrics.Set("compute." + name + ".segmentation_s", seconds);
+  writer.RecordTiming("segmentation." + name, seconds);
 }
 
 /// Map statistics shared by generated and imported floors.
@@ -186,6 +242,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     metrics.Set(prefix + ".aps", static_cast<double>(aps.size()));
     metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
     StoreFloor(writer, spec.name, map, aps);
+    SegmentFloor(writer, metrics, spec.name, map);
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);
     writer.RecordTiming("floor." + spec.name, seconds);

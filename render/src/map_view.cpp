@@ -144,7 +144,8 @@ Image RenderMapView(const MapViewSpec& spec) {
   const double left = 62, top = spec.title.empty() ? 14 : 42;
   const double legend_rows = legend_below ? static_cast<double>(entries.size()) : 0.0;
   const double bottom = 56 + (legend_below ? 8 + 22 * legend_rows : 0);
-  const double side = spec.field ? 210 : 24;
+  // A colour bar alone needs its ticks and rotated label; legend entries beside it need more.
+  const double side = spec.field ? (entries.empty() ? 130 : 210) : 24;
   const double map_w = spec.width_px - left - side;
   AUF_CHECK(map_w > 50) << "map view too narrow";
   const double scale = map_w / (hi.x() - lo.x());

@@ -221,6 +221,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
     }
     sink.Add("floor-plan", panels);
   }
+  detail::AddInitializationFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {

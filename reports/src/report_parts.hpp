@@ -37,6 +37,9 @@ class FigureSink {
   std::map<std::string, std::string> blocks_;
 };
 
+/// The initialization figures (map, inflation, free-space image, zones, regions) from floors/.
+void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
+
 /// The radio-study figures from studies/radio.json, if the run has it.
 void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 

@@ -4,6 +4,7 @@
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/map_io.hpp"
+#include "auf/core/io/raster_image_io.hpp"
 #include "support/test_support.hpp"
 
 namespace auf {
@@ -131,6 +132,30 @@ TEST(MapIoBadInput, UndecodableOrTruncatedImage) {
   EXPECT_TRUE(ThrowsInputError([&] { ReadRosMap(dir / "m.yaml"); }, 0, "", {"m.pgm"}));
   WriteText(dir / "m.pgm", "");
   EXPECT_TRUE(ThrowsInputError([&] { ReadRosMap(dir / "m.yaml"); }, 0, "", {"m.pgm"}));
+}
+
+TEST(LabelPng, RoundTripsSixteenBitLabelsWithMapImageOrientation) {
+  test::TempDir dir;
+  RegionLabels labels;
+  labels.geometry = GridGeometry{5, 3, 0.1, Point2d(1, 2)};
+  labels.labels = {1, 2, 3, 4, 5, 0, 0, 0, 0, 0, 60000, 7, 7, 7, 7};  // row 0 (lowest y) first
+  WriteLabelPng(labels, dir / "labels.png");
+  EXPECT_EQ(ReadLabelPng(dir / "labels.png", labels.geometry).labels, labels.labels);
+  // In the file the top row is the grid's last row, as in map images.
+  const RasterImage image = ReadRasterImage(dir / "labels.png");
+  EXPECT_EQ(image.width_px, 5);
+  EXPECT_EQ(image.height_px, 3);
+  EXPECT_EQ(image.at(1, 0), 0);  // 16-bit values are scaled to 8 bits: 7 becomes 0, 60000 233
+  EXPECT_EQ(image.at(0, 0), static_cast<std::uint8_t>(60000 / 257));
+  // Sizes and ranges are checked.
+  EXPECT_TRUE(test::ThrowsInputError([&] { ReadLabelPng(dir / "labels.png", GridGeometry{4, 3, 0.1, {}}); }, 0, "size"));
+  RegionLabels too_big = labels;
+  too_big.labels[0] = 70000;
+  EXPECT_TRUE(test::ThrowsInputError([&] { WriteLabelPng(too_big, dir / "big.png"); }, 0, "label"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "big.png"));
+  EXPECT_THROW(ReadRasterImage(dir / "missing.png"), IoError);
+  test::WriteText(dir / "bad.png", "garbage");
+  EXPECT_TRUE(test::ThrowsInputError([&] { ReadRasterImage(dir / "bad.png"); }, 0, nullptr, {"bad.png"}));
 }
 
 }  // namespace

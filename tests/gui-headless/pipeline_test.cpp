@@ -11,11 +11,13 @@
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/map_io.hpp"
+#include "auf/core/io/raster_image_io.hpp"
 #include "auf/core/io/scan_logs.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/gui/pipeline.hpp"
 #include "auf/render/image.hpp"
+#include "auf/robot/segmentation/maoris.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -397,6 +399,66 @@ TEST(CliRealData, ImportsTheAuthorsSquareSurvey) {
   EXPECT_EQ(run.metrics.Get("import.3F_square.scans"), 86.0);
   EXPECT_EQ(run.metrics.Get("import.3F_square.dual_band_aps"), 19.0);
   EXPECT_EQ(run.manifest["inputs"].size(), 2u);
+}
+
+}  // namespace
+}  // namespace auf::gui
+
+namespace auf::gui {
+namespace {
+
+TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
+  TempDir dir;
+  RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "gen", {});
+  const RunFolder run(dir / "gen");
+  EXPECT_GT(run.metrics.Get("segmentation.A.regions").value_or(0), 10);
+  EXPECT_GT(run.metrics.Get("segmentation.B.regions").value_or(0), 10);
+  for (const char* layer : {"A_inflated.yaml", "A_free_space_mm.png", "A_regions_grouped.png", "A_regions_ripples.png",
+                            "A_regions_final.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "gen" / "floors" / layer)) << layer;
+  }
+  for (const char* figure : {"map-raw-A.png", "map-inflated-A.png", "free-space-A.png", "regions-grouped-A.png",
+                             "regions-ripples-A.png", "regions-final-B.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "gen" / "figures" / figure)) << figure;
+  }
+  // The floor's map_server map, segmented from the command line; the map's own PGM is a valid
+  // (one-room-per-free-component) ground truth image for the scoring path.
+  const fs::path yaml = dir / "gen" / "floors" / "A.yaml";
+  const CommandResult result = RunAuf("segment " + yaml.string() + " --labels " + (dir / "labels.png").string() +
+                                          " --overlay " + (dir / "overlay.png").string() + " --gt " +
+                                          (dir / "gen" / "floors" / "A.pgm").string(),
+                                      dir.path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("regions in"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("MCC"), std::string::npos) << result.out;
+  const OccupancyGrid map = ReadRosMap(yaml);
+  const RegionLabels labels =
+      ReadLabelPng(dir / "labels.png", GridGeometry{map.width_cells(), map.height_cells(), map.resolution_m(), map.origin().position_m});
+  EXPECT_GT(robot::CountRegions(labels), 10);
+  for (std::size_t i = 0; i < labels.labels.size(); ++i) {
+    if (labels.labels[i] != 0) {
+      ASSERT_EQ(map.cells()[i], OccupancyGrid::kFree);
+    }
+  }
+  EXPECT_GT(render::DecodePng(ReadText(dir / "overlay.png"), "overlay").width_px, 500);
+  // Bad input: one line naming the file.
+  WriteText(dir / "broken.png", "not a png");
+  const CommandResult broken = RunAuf("segment " + (dir / "broken.png").string() + " --labels " + (dir / "x.png").string(), dir.path());
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_NE(broken.err.find("broken.png"), std::string::npos) << broken.err;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+  // segment-eval over a folder in the ipa layout.
+  fs::create_directories(dir / "set");
+  fs::copy_file(dir / "gen" / "floors" / "A.pgm", dir / "set" / "floorA.png");
+  fs::copy_file(dir / "gen" / "floors" / "A.pgm", dir / "set" / "floorA_gt_segmentation.png");
+  const CommandResult eval = RunAuf("segment-eval " + (dir / "set").string() + " --resolution 0.1 --csv " +
+                                        (dir / "eval.csv").string(), dir.path());
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("floorA"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("mean"), std::string::npos) << eval.out;
+  EXPECT_NE(ReadText(dir / "eval.csv").find("set,floorA,"), std::string::npos);
+  const CommandResult empty = RunAuf("segment-eval " + dir.path().string() + "/gen/studies", dir.path());
+  EXPECT_EQ(empty.exit_code, 2);
 }
 
 }  // namespace

@@ -55,7 +55,9 @@ TEST(Report, HasEveryFigureIdInPaperOrderAndSaysWhatDidNotRun) {
   EXPECT_EQ(report.rendered_ids.size() + report.not_run_ids.size(), KnownFigureIds().size());
   EXPECT_NE(std::find(report.rendered_ids.begin(), report.rendered_ids.end(), "floor-plan"), report.rendered_ids.end());
   EXPECT_NE(std::find(report.rendered_ids.begin(), report.rendered_ids.end(), "table-compute"), report.rendered_ids.end());
-  EXPECT_NE(report.html.find("map discovery has not run in this run"), std::string::npos);
+  // The floor's map is drawn (fig-map-raw); its initialization layers were never computed.
+  EXPECT_NE(std::find(report.rendered_ids.begin(), report.rendered_ids.end(), "map-raw"), report.rendered_ids.end());
+  EXPECT_NE(report.html.find("segmentation has not run in this run"), std::string::npos);
   for (const char* section : {"Initialization", "Survey without sojourn", "Lost-signal recovery",
                               "Abnormal-signal recovery", "Fingerprint map", "Localization",
                               "Time and energy", "Computation cost"}) {
@@ -83,7 +85,7 @@ TEST(Report, IsSelfContainedAndEveryEmbeddedImageDecodes) {
       ++images;
     }
   }
-  EXPECT_EQ(images, 1);
+  EXPECT_EQ(images, 2);  // the floor plan and the occupancy grid
   for (const char* external : {"http:", "https:", "@import", "url(", "<script", "<link"}) {
     EXPECT_EQ(report.html.find(external), std::string::npos) << external;
   }

@@ -5,8 +5,10 @@
 ///
 /// The naive construction paints a disc for every pixel: O(pixels * r^2). Here a pixel's value
 /// is the largest r such that it lies within r of a centre whose clearance is at least r (that
-/// centre's disc covers it, and no larger disc does); radii are processed from the largest down,
-/// one exact distance transform per radius level, O(pixels * levels).
+/// centre's disc covers it, and no larger disc does); radii are processed from the largest down
+/// with exact distance transforms. Each level only visits the blocks that still have cells
+/// without a value and a large-enough centre within reach (mostly room corners and passages),
+/// so the cost is far below O(pixels * levels) on real maps (see the segmentation benchmark).
 
 #include <vector>
 

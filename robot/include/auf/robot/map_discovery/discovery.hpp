@@ -1,0 +1,78 @@
+#pragma once
+/// \file
+/// Autonomous map discovery (AuF initialization, before inflation and segmentation): the robot
+/// explores an unknown floor by frontier exploration (Yamauchi 1997), builds a log-odds occupancy
+/// grid from its laser scans, and corrects its odometry by scan-to-map ICP (PCL).
+///
+/// Frontier exploration rather than spanning-tree coverage (Gabriely and Rimon 2001): STC sweeps
+/// every tool-sized cell, which a 30 m laser does not need; frontiers end the exploration as soon
+/// as every reachable free cell has been seen, with a path a fraction of the coverage path's.
+///
+/// The grid has the ground truth's extent and resolution (the floor's bounding box is assumed
+/// known); the robot knows only its start pose.
+
+#include <vector>
+
+#include "auf/core/rng.hpp"
+#include "auf/core/types/geometry.hpp"
+#include "auf/core/types/occupancy_grid.hpp"
+#include "auf/robot/map_discovery/laser.hpp"
+
+namespace auf::robot {
+
+struct DiscoveryParams {
+  LaserParams laser;
+  OdometryParams odometry;
+  double speed_mps = 0.5;               ///< Cruise speed (the survey speed of the paper).
+  double turn_rate_radps = 0.8;         ///< Turning in place and steering limit.
+  double control_period_s = 0.1;        ///< Motion, odometry and control step.
+  double scan_every_m = 0.4;            ///< A scan is mapped after this much travel...
+  double scan_every_rad = 0.4;          ///< ...or this much turning.
+  int mapping_beam_stride = 2;          ///< Every n-th beam updates the grid.
+  double log_odds_hit = 1.5;            ///< Added at a beam end cell (one hit marks a wall).
+  double log_odds_miss = -0.6;          ///< Added along a beam (two misses mark free).
+  double log_odds_limit = 6.0;          ///< Clamp of the log odds.
+  double robot_radius_m = 0.25;         ///< Pioneer 3-DX.
+  double clearance_margin_m = 0.10;     ///< Planning keeps this much more from obstacles.
+  double planning_cell_m = 0.2;         ///< Cell of the exploration planner's grid.
+  double min_frontier_m = 0.6;          ///< Frontiers shorter than this are ignored.
+  double replan_every_m = 2.0;          ///< Replanning interval while following a path.
+  double max_time_s = 4 * 3600.0;       ///< Exploration gives up after this long.
+  bool scan_matching = true;            ///< ICP corrections (off: odometry only).
+  double icp_max_correspondence_m = 0.5;
+  int icp_iterations = 25;
+  double icp_target_radius_m = 15.0;    ///< Map points within this of the robot are matched.
+  void Validate() const;
+};
+
+/// How a discovered map agrees with the ground truth: free cells of the truth seen as free, and
+/// wall cells (truth obstacles next to free space, the surfaces a laser can see) seen as
+/// occupied within one cell.
+struct MapAgreement {
+  double free_cell_accuracy = 0;
+  double wall_cell_accuracy = 0;
+  std::size_t free_cells = 0, wall_cells = 0;
+};
+MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth);
+
+struct DiscoveryResult {
+  OccupancyGrid map;                    ///< Trinary, the truth's geometry.
+  std::vector<TimedPose> true_path;     ///< At every mapped scan.
+  std::vector<TimedPose> estimated_path;
+  std::vector<TimedPose> odometry_path;
+  double time_s = 0;
+  double path_length_m = 0;
+  int scans_mapped = 0;
+  int icp_accepted = 0;
+  bool complete = false;                ///< No reachable frontier left (else: max_time_s hit).
+  MapAgreement agreement;
+  double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.
+  double pose_error_max_m = 0;
+  double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
+};
+
+/// Explores `truth` from `start` (which must be free). \throws ConfigError on bad params,
+/// RegionUnreachable if the start is not free.
+DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, const DiscoveryParams& params, Rng& rng);
+
+}  // namespace auf::robot

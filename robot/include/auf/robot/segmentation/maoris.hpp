@@ -1,0 +1,65 @@
+#pragma once
+/// \file
+/// Room segmentation of the robot's map (AuF initialization, paper Fig. 2 c-f), after MAORIS
+/// (Mielle, Magnusson, Lilienthal 2018):
+///   1. cleaning of raw SLAM maps: unknown speckle and gaps between laser rays are closed, thin
+///      rays into unknown space opened away, small clutter ignored, small free islands dropped;
+///   2. the free-space image (each cell = radius of the largest inscribed disc covering it);
+///   3. grouping of connected cells of equal value into zones, grown from their cores (cells whose
+///      clearance is at least merge_passage_ratio of the value), so that the discs of two rooms
+///      bulging into each other through a door in a thin wall do not make them one zone;
+///   4. ripple removal: a zone whose contour touches one larger-valued neighbour for at least
+///      `ripple_contour_fraction` of its length merges into it;
+///   5. merging of neighbouring zones of similar value, widest passages first: two zones merge when
+///      the passage between them (the largest clearance on their shared boundary: half the
+///      opening's width) is at least `merge_passage_ratio` of the smaller zone's value (its mean
+///      free-space value) and the values are within `merge_value_ratio`; doors keep rooms apart;
+///   6. removal of tiny zones into the neighbour they share most boundary with.
+/// Every length is in metres, so the same parameters hold at any map resolution. The defaults were
+/// chosen once for all maps by a grid search on the development maps (shared/data/maps: ipa bare
+/// and furnished, ROSE2), maximising the mean MCC over all three sets together.
+
+#include <cstdint>
+#include <vector>
+
+#include "auf/core/types/grid_layers.hpp"
+#include "auf/core/types/occupancy_grid.hpp"
+
+namespace auf::robot {
+
+struct SegmentationParams {
+  // --- cleaning (raw SLAM maps; harmless on clean ones) ---
+  double gap_close_radius_m = 0.10;      ///< Unknown gaps narrower than twice this between free cells close.
+  double ray_open_radius_m = 0.15;       ///< Free strands narrower than twice this (laser rays) are removed.
+  double max_clutter_area_m2 = 0.25;     ///< Obstacle blobs up to this area inside free space are ignored.
+  double min_free_area_m2 = 2.0;         ///< Free components smaller than this are dropped.
+  // --- segmentation ---
+  double level_step_m = 0.05;            ///< Free-space radius quantisation.
+  double ripple_contour_fraction = 0.30; ///< Share of contour with one neighbour that makes a ripple.
+  double merge_passage_ratio = 0.80;     ///< Passage half-width / smaller zone value needed to merge.
+  double merge_value_ratio = 0.60;       ///< Smaller / larger zone value needed to merge.
+  double min_region_area_m2 = 3.0;       ///< Zones smaller than this (a 1.5 x 2 m closet) join a neighbour.
+  void Validate() const;                 ///< Throws ConfigError naming the field.
+};
+
+/// Every stage of a segmentation, for the figures (paper Fig. 2 c-f) and for evaluation.
+struct SegmentationResult {
+  RegionLabels cleaned;        ///< 1 on the free space that was segmented, 0 elsewhere.
+  ScalarField distance_m;      ///< Distance of each cleaned free cell to the nearest non-free cell.
+  ScalarField free_space_m;    ///< Free-space image.
+  RegionLabels grouped;        ///< Zones of equal free-space value.
+  RegionLabels ripples_removed;
+  RegionLabels merged;
+  RegionLabels regions;        ///< Final regions 1..N on the map's own free cells; 0 elsewhere.
+  int region_count = 0;
+};
+
+/// Segments a map. Free cells are the map's free cells (ROS convention). Region ids are ordered
+/// by each region's first cell in row-major order, so equal inputs give equal labels.
+/// \throws ConfigError on bad params; EmptyCoverage when the map has no usable free space.
+SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params = {});
+
+/// Number of distinct nonzero labels.
+int CountRegions(const RegionLabels& labels);
+
+}  // namespace auf::robot

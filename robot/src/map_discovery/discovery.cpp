@@ -1,0 +1,490 @@
+#include "auf/robot/map_discovery/discovery.hpp"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+#include <pcl/registration/transformation_estimation_2D.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <queue>
+#include <string>
+
+#include "auf/core/error.hpp"
+
+namespace auf::robot {
+
+void DiscoveryParams::Validate() const {
+  laser.Validate();
+  odometry.Validate();
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw ConfigError(std::string("DiscoveryParams.") + field + " = " + std::to_string(value) + ": " + rule);
+  };
+  require(speed_mps > 0 && speed_mps <= 3, "speed_mps", speed_mps, "must be in (0, 3]");
+  require(turn_rate_radps > 0 && turn_rate_radps <= 6, "turn_rate_radps", turn_rate_radps, "must be in (0, 6]");
+  require(control_period_s > 0 && control_period_s <= 1, "control_period_s", control_period_s, "must be in (0, 1]");
+  require(scan_every_m > 0, "scan_every_m", scan_every_m, "must be > 0");
+  require(scan_every_rad > 0, "scan_every_rad", scan_every_rad, "must be > 0");
+  require(mapping_beam_stride >= 1, "mapping_beam_stride", mapping_beam_stride, "must be >= 1");
+  require(log_odds_hit > 0 && log_odds_miss < 0 && log_odds_limit > 1, "log_odds_hit", log_odds_hit,
+          "hit must be > 0, miss < 0, limit > 1");
+  require(robot_radius_m >= 0 && clearance_margin_m >= 0, "robot_radius_m", robot_radius_m, "must be >= 0");
+  require(planning_cell_m > 0 && planning_cell_m <= 1, "planning_cell_m", planning_cell_m, "must be in (0, 1]");
+  require(min_frontier_m >= 0, "min_frontier_m", min_frontier_m, "must be >= 0");
+  require(replan_every_m > 0, "replan_every_m", replan_every_m, "must be > 0");
+  require(max_time_s > 0, "max_time_s", max_time_s, "must be > 0");
+  require(icp_max_correspondence_m > 0, "icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0");
+  require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
+}
+
+MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth) {
+  AUF_CHECK(discovered.width_cells() == truth.width_cells() && discovered.height_cells() == truth.height_cells())
+      << "maps differ in size";
+  const int w = truth.width_cells(), h = truth.height_cells();
+  MapAgreement out;
+  std::size_t free_right = 0, wall_right = 0;
+  auto truth_at = [&](int c, int r) { return truth.cells()[static_cast<std::size_t>(r) * w + c]; };
+  auto found_at = [&](int c, int r) { return discovered.cells()[static_cast<std::size_t>(r) * w + c]; };
+  for (int r = 1; r + 1 < h; ++r) {
+    for (int c = 1; c + 1 < w; ++c) {
+      const std::int8_t t = truth_at(c, r);
+      if (t == OccupancyGrid::kFree) {
+        ++out.free_cells;
+        if (found_at(c, r) == OccupancyGrid::kFree) ++free_right;
+        continue;
+      }
+      if (t != OccupancyGrid::kOccupied) continue;
+      bool faces_free = false;
+      for (int dr = -1; dr <= 1 && !faces_free; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if ((dr != 0 || dc != 0) && truth_at(c + dc, r + dr) == OccupancyGrid::kFree) faces_free = true;
+        }
+      }
+      if (!faces_free) continue;
+      ++out.wall_cells;
+      bool seen = false;
+      for (int dr = -1; dr <= 1 && !seen; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (found_at(c + dc, r + dr) == OccupancyGrid::kOccupied) seen = true;
+        }
+      }
+      if (seen) ++wall_right;
+    }
+  }
+  out.free_cell_accuracy = out.free_cells ? static_cast<double>(free_right) / static_cast<double>(out.free_cells) : 0.0;
+  out.wall_cell_accuracy = out.wall_cells ? static_cast<double>(wall_right) / static_cast<double>(out.wall_cells) : 0.0;
+  return out;
+}
+
+namespace {
+
+Pose2d Compose(const Pose2d& a, const Pose2d& b) {
+  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
+  return {a.position_m + Point2d(c * b.position_m.x() - s * b.position_m.y(), s * b.position_m.x() + c * b.position_m.y()),
+          WrapAngle(a.yaw_rad + b.yaw_rad)};
+}
+
+Pose2d Between(const Pose2d& a, const Pose2d& b) {  // a^-1 * b
+  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
+  const Point2d d = b.position_m - a.position_m;
+  return {Point2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y()), WrapAngle(b.yaw_rad - a.yaw_rad)};
+}
+
+// Log-odds occupancy grid over the truth's geometry.
+class LogOddsGrid {
+ public:
+  LogOddsGrid(const OccupancyGrid& like, const DiscoveryParams& params)
+      : w_(like.width_cells()), h_(like.height_cells()), res_(like.resolution_m()),
+        origin_(like.origin().position_m), params_(params), cells_(static_cast<std::size_t>(w_) * h_, 0.0f) {}
+
+  // Beams of `scan` from `pose`; returns nothing, updates the cells each beam crosses.
+  void Integrate(const LaserScan& scan, const Pose2d& pose) {
+    const double x0 = (pose.position_m.x() - origin_.x()) / res_, y0 = (pose.position_m.y() - origin_.y()) / res_;
+    const double step = params_.laser.AngleStepRad();
+    for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(params_.mapping_beam_stride)) {
+      const double range = scan.ranges_m[k];
+      if (range <= 0) continue;  // no return: nothing known along it
+      const double angle = pose.yaw_rad - params_.laser.fov_rad / 2 + static_cast<double>(k) * step;
+      const double x1 = x0 + std::cos(angle) * range / res_, y1 = y0 + std::sin(angle) * range / res_;
+      Trace(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)), static_cast<int>(std::floor(x1)),
+            static_cast<int>(std::floor(y1)));
+    }
+  }
+
+  std::int8_t State(std::size_t at) const {
+    const float v = cells_[at];
+    if (v > 1.0f) return OccupancyGrid::kOccupied;
+    if (v < -1.0f) return OccupancyGrid::kFree;
+    return OccupancyGrid::kUnknown;
+  }
+
+  OccupancyGrid ToMap(const OccupancyGrid& like) const {
+    OccupancyGrid map(w_, h_, res_, like.origin(), OccupancyGrid::kUnknown);
+    for (std::size_t i = 0; i < cells_.size(); ++i) map.cells()[i] = State(i);
+    return map;
+  }
+
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+ private:
+  void Add(int c, int r, float delta) {
+    if (c < 0 || r < 0 || c >= w_ || r >= h_) return;
+    float& v = cells_[static_cast<std::size_t>(r) * w_ + c];
+    v = std::clamp(v + delta, -static_cast<float>(params_.log_odds_limit), static_cast<float>(params_.log_odds_limit));
+  }
+  // Bresenham from (c0, r0) to (c1, r1): misses along, a hit at the end.
+  void Trace(int c0, int r0, int c1, int r1) {
+    const int dc = std::abs(c1 - c0), dr = -std::abs(r1 - r0);
+    const int sc = c0 < c1 ? 1 : -1, sr = r0 < r1 ? 1 : -1;
+    int error = dc + dr;
+    int c = c0, r = r0;
+    while (c != c1 || r != r1) {
+      Add(c, r, static_cast<float>(params_.log_odds_miss));
+      const int e2 = 2 * error;
+      if (e2 >= dr) {
+        error += dr;
+        c += sc;
+      }
+      if (e2 <= dc) {
+        error += dc;
+        r += sr;
+      }
+    }
+    Add(c1, r1, static_cast<float>(params_.log_odds_hit));
+  }
+
+  int w_, h_;
+  double res_;
+  Point2d origin_;
+  const DiscoveryParams& params_;
+  std::vector<float> cells_;
+};
+
+// Scan endpoints in the map frame for a pose.
+pcl::PointCloud<pcl::PointXYZ>::Ptr ScanCloud(const LaserScan& scan, const Pose2d& pose, const LaserParams& laser, int stride) {
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const double step = laser.AngleStepRad();
+  for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(stride)) {
+    const double range = scan.ranges_m[k];
+    if (range <= 0) continue;
+    const double angle = pose.yaw_rad - laser.fov_rad / 2 + static_cast<double>(k) * step;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(pose.position_m.x() + range * std::cos(angle)),
+                                   static_cast<float>(pose.position_m.y() + range * std::sin(angle)), 0.0f));
+  }
+  return cloud;
+}
+
+// The exploration planner's coarse grid: traversable cells (known free, clear of obstacles) and
+// frontier cells (traversable, next to unknown fine cells).
+struct PlanningGrid {
+  int w = 0, h = 0;
+  double cell_m = 0;
+  Point2d origin;
+  std::vector<std::uint8_t> traversable, frontier;
+  std::vector<int> frontier_weight;  // fine frontier cells in the coarse cell
+
+  std::optional<int> IndexAt(const Point2d& p) const {
+    const int c = static_cast<int>(std::floor((p.x() - origin.x()) / cell_m));
+    const int r = static_cast<int>(std::floor((p.y() - origin.y()) / cell_m));
+    if (c < 0 || r < 0 || c >= w || r >= h) return std::nullopt;
+    return r * w + c;
+  }
+  Point2d Center(int index) const {
+    return origin + Point2d((index % w + 0.5) * cell_m, (index / w + 0.5) * cell_m);
+  }
+};
+
+PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& like, const DiscoveryParams& params) {
+  PlanningGrid out;
+  const double res = like.resolution_m();
+  const int factor = std::max(1, static_cast<int>(std::lround(params.planning_cell_m / res)));
+  out.cell_m = factor * res;
+  out.w = (grid.width() + factor - 1) / factor;
+  out.h = (grid.height() + factor - 1) / factor;
+  out.origin = like.origin().position_m;
+  const std::size_t n = static_cast<std::size_t>(out.w) * out.h;
+  std::vector<int> free_count(n, 0), blocked(n, 0), unknown_count(n, 0);
+  out.frontier_weight.assign(n, 0);
+  const int fw = grid.width(), fh = grid.height();
+  for (int r = 0; r < fh; ++r) {
+    for (int c = 0; c < fw; ++c) {
+      const std::size_t at = static_cast<std::size_t>(r) * fw + c;
+      const std::size_t coarse = static_cast<std::size_t>(r / factor) * out.w + c / factor;
+      const std::int8_t s = grid.State(at);
+      if (s == OccupancyGrid::kOccupied) {
+        blocked[coarse] = 1;
+      } else if (s == OccupancyGrid::kFree) {
+        ++free_count[coarse];
+        // A free cell with an unknown 4-neighbour is a frontier cell.
+        const bool frontier = (c > 0 && grid.State(at - 1) == OccupancyGrid::kUnknown) ||
+                              (c + 1 < fw && grid.State(at + 1) == OccupancyGrid::kUnknown) ||
+                              (r > 0 && grid.State(at - fw) == OccupancyGrid::kUnknown) ||
+                              (r + 1 < fh && grid.State(at + fw) == OccupancyGrid::kUnknown);
+        if (frontier) ++out.frontier_weight[coarse];
+      } else {
+        ++unknown_count[coarse];
+      }
+    }
+  }
+  // Clearance on the coarse grid: distance to blocked coarse cells.
+  cv::Mat open(out.h, out.w, CV_8U);
+  for (std::size_t i = 0; i < n; ++i) open.data[i] = blocked[i] ? 0 : 255;
+  cv::Mat distance;
+  cv::distanceTransform(open, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  // Centre-to-centre distance to a blocked coarse cell; its obstacle may sit up to a quarter
+  // cell nearer on average, which the margin below absorbs.
+  const double need_cells = (params.robot_radius_m + params.clearance_margin_m) / out.cell_m + 0.25;
+  out.traversable.assign(n, 0);
+  out.frontier.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Seen free and never hit: sparse laser rays are enough to drive in and look closer.
+    const bool known_free = free_count[i] > 0 && !blocked[i];
+    out.traversable[i] = known_free && reinterpret_cast<const float*>(distance.data)[i] >= need_cells ? 1 : 0;
+  }
+  const int min_weight = std::max(1, static_cast<int>(std::lround(params.min_frontier_m / res)));
+  for (int r = 0; r < out.h; ++r) {
+    for (int c = 0; c < out.w; ++c) {
+      const int i = r * out.w + c;
+      if (!out.traversable[static_cast<std::size_t>(i)]) continue;
+      int weight = 0;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int rr = r + dr, cc = c + dc;
+          if (rr >= 0 && cc >= 0 && rr < out.h && cc < out.w) weight += out.frontier_weight[static_cast<std::size_t>(rr * out.w + cc)];
+        }
+      }
+      out.frontier[static_cast<std::size_t>(i)] = weight >= min_weight ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+// Dijkstra from `start` over traversable cells to the nearest frontier; the path's cell centres.
+std::vector<Point2d> PathToNearestFrontier(const PlanningGrid& grid, int start) {
+  const std::size_t n = grid.traversable.size();
+  std::vector<double> cost(n, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  cost[static_cast<std::size_t>(start)] = 0;
+  queue.push({0.0, start});
+  int goal = -1;
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > cost[static_cast<std::size_t>(i)]) continue;
+    if (grid.frontier[static_cast<std::size_t>(i)] && d > 0) {
+      goal = i;
+      break;
+    }
+    const int r = i / grid.w, c = i % grid.w;
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        if (dr == 0 && dc == 0) continue;
+        const int rr = r + dr, cc = c + dc;
+        if (rr < 0 || cc < 0 || rr >= grid.h || cc >= grid.w) continue;
+        const int j = rr * grid.w + cc;
+        if (!grid.traversable[static_cast<std::size_t>(j)]) continue;
+        const double step = (dr != 0 && dc != 0) ? M_SQRT2 : 1.0;
+        if (d + step < cost[static_cast<std::size_t>(j)]) {
+          cost[static_cast<std::size_t>(j)] = d + step;
+          parent[static_cast<std::size_t>(j)] = i;
+          queue.push({d + step, j});
+        }
+      }
+    }
+  }
+  std::vector<Point2d> path;
+  for (int i = goal; i >= 0; i = parent[static_cast<std::size_t>(i)]) path.push_back(grid.Center(i));
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// The traversable cell nearest to `p` (the robot may stand closer to a wall than the planner
+// allows, e.g. at the start).
+std::optional<int> NearestTraversable(const PlanningGrid& grid, const Point2d& p) {
+  const auto at = grid.IndexAt(p);
+  if (!at) return std::nullopt;
+  if (grid.traversable[static_cast<std::size_t>(*at)]) return *at;
+  const int r0 = *at / grid.w, c0 = *at % grid.w;
+  for (int radius = 1; radius <= 5; ++radius) {
+    std::optional<int> best;
+    double best_d = 1e300;
+    for (int r = r0 - radius; r <= r0 + radius; ++r) {
+      for (int c = c0 - radius; c <= c0 + radius; ++c) {
+        if (r < 0 || c < 0 || r >= grid.h || c >= grid.w) continue;
+        const int i = r * grid.w + c;
+        if (!grid.traversable[static_cast<std::size_t>(i)]) continue;
+        const double d = (grid.Center(i) - p).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = i;
+        }
+      }
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
+bool TrulyFree(const OccupancyGrid& truth, const Point2d& p, double radius_m) {
+  // The robot's footprint (centre and eight rim points) must lie in free cells.
+  for (int k = -1; k < 8; ++k) {
+    const Point2d q = k < 0 ? p : p + radius_m * Point2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4));
+    const auto cell = truth.CellAt(q);
+    if (!cell || truth.at(*cell) != OccupancyGrid::kFree) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, const DiscoveryParams& params, Rng& rng) {
+  params.Validate();
+  AUF_CHECK(!truth.empty()) << "empty map";
+  if (!TrulyFree(truth, start.position_m, 0.0)) {
+    throw RegionUnreachable("map discovery: the start point is not in free space");
+  }
+  Rng laser_rng = rng.Fork("discovery/laser");
+  Rng odometry_rng = rng.Fork("discovery/odometry");
+  LogOddsGrid grid(truth, params);
+  DiscoveryResult result;
+  Pose2d true_pose = start, estimate = start, odometry = start;
+  Pose2d last_scan_true = start;
+  double t = 0;
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setMaxCorrespondenceDistance(params.icp_max_correspondence_m);
+  icp.setMaximumIterations(params.icp_iterations);
+  icp.setTransformationEpsilon(1e-8);
+  icp.setEuclideanFitnessEpsilon(1e-8);
+  // Planar motion: a 2-D rigid estimate (the points' z is 0, where a 3-D SVD may mirror).
+  icp.setTransformationEstimation(
+      pcl::make_shared<pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ>>());
+  const double res = truth.resolution_m();
+  double pose_error_sum = 0;
+
+  auto map_scan = [&]() {
+    const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
+    if (params.scan_matching && result.scans_mapped > 0) {
+      // Scan-to-map ICP: the scan placed at the estimate against nearby occupied cells.
+      auto target = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+      const OccupancyGrid& like = truth;
+      const int radius_cells = static_cast<int>(params.icp_target_radius_m / res);
+      const auto centre = like.CellAt(estimate.position_m);
+      if (centre) {
+        for (int r = std::max(0, centre->row - radius_cells); r < std::min(grid.height(), centre->row + radius_cells); ++r) {
+          for (int c = std::max(0, centre->col - radius_cells); c < std::min(grid.width(), centre->col + radius_cells); ++c) {
+            if (grid.State(static_cast<std::size_t>(r) * grid.width() + c) == OccupancyGrid::kOccupied) {
+              const Point2d p = like.origin().position_m + Point2d((c + 0.5) * res, (r + 0.5) * res);
+              target->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f));
+            }
+          }
+        }
+      }
+      auto source = ScanCloud(scan, estimate, params.laser, 2);
+      if (target->size() > 100 && source->size() > 50) {
+        icp.setInputSource(source);
+        icp.setInputTarget(target);
+        pcl::PointCloud<pcl::PointXYZ> aligned;
+        icp.align(aligned);
+        if (icp.hasConverged()) {
+          const Eigen::Matrix4f m = icp.getFinalTransformation();
+          const double yaw = std::atan2(m(1, 0), m(0, 0));
+          const Point2d shift(m(0, 3), m(1, 3));
+          // A 2-D rigid correction about the map origin, applied to the estimate.
+          const double cy = std::cos(yaw), sy = std::sin(yaw);
+          const Point2d p = estimate.position_m;
+          const Point2d corrected(cy * p.x() - sy * p.y() + shift.x(), sy * p.x() + cy * p.y() + shift.y());
+          // Mean squared distance of the scan points that found a wall within 0.3 m.
+          const double fitness = icp.getFitnessScore(0.09);
+          if ((corrected - p).norm() < 0.5 && std::abs(yaw) < 0.2 && fitness < 0.01) {
+            estimate.position_m = corrected;
+            estimate.yaw_rad = WrapAngle(estimate.yaw_rad + yaw);
+            ++result.icp_accepted;
+          }
+        }
+      }
+    }
+    grid.Integrate(scan, estimate);
+    ++result.scans_mapped;
+    result.true_path.push_back({t, true_pose});
+    result.estimated_path.push_back({t, estimate});
+    result.odometry_path.push_back({t, odometry});
+    const double error = (estimate.position_m - true_pose.position_m).norm();
+    pose_error_sum += error;
+    result.pose_error_max_m = std::max(result.pose_error_max_m, error);
+    last_scan_true = true_pose;
+  };
+
+  // One control step toward `target` (map frame, estimated): turn in place when far off heading.
+  auto step_towards = [&](const Point2d& target) -> bool {
+    const Point2d to = target - estimate.position_m;
+    const double heading_error = WrapAngle(std::atan2(to.y(), to.x()) - estimate.yaw_rad);
+    const double dt = params.control_period_s;
+    double v = 0, omega = std::clamp(2.0 * heading_error, -params.turn_rate_radps, params.turn_rate_radps);
+    if (std::abs(heading_error) < 0.35) v = std::min(params.speed_mps, to.norm() / dt);
+    Pose2d next = true_pose;
+    next.yaw_rad = WrapAngle(true_pose.yaw_rad + omega * dt);
+    next.position_m += v * dt * Point2d(std::cos(true_pose.yaw_rad + omega * dt / 2), std::sin(true_pose.yaw_rad + omega * dt / 2));
+    if (!TrulyFree(truth, next.position_m, params.robot_radius_m * 0.8)) return false;  // bumper: stop
+    const Pose2d odometry_next = SampleOdometry(true_pose, next, odometry, params.odometry, odometry_rng);
+    estimate = Compose(estimate, Between(odometry, odometry_next));
+    odometry = odometry_next;
+    result.path_length_m += (next.position_m - true_pose.position_m).norm();
+    true_pose = next;
+    t += dt;
+    if ((true_pose.position_m - last_scan_true.position_m).norm() >= params.scan_every_m ||
+        std::abs(WrapAngle(true_pose.yaw_rad - last_scan_true.yaw_rad)) >= params.scan_every_rad) {
+      map_scan();
+    }
+    return true;
+  };
+
+  map_scan();
+  // A first look around: one full turn in place.
+  for (double turned = 0; turned < 2 * M_PI; turned += params.turn_rate_radps * params.control_period_s) {
+    step_towards(estimate.position_m + Point2d(std::cos(estimate.yaw_rad + 1.0), std::sin(estimate.yaw_rad + 1.0)));
+  }
+  int failures = 0;
+  while (t < params.max_time_s) {
+    const PlanningGrid planning = BuildPlanningGrid(grid, truth, params);
+    const auto from = NearestTraversable(planning, estimate.position_m);
+    std::vector<Point2d> path;
+    if (from) path = PathToNearestFrontier(planning, *from);
+    if (path.empty()) {
+      result.complete = true;
+      break;
+    }
+    // Follow the path for replan_every_m, or to its end.
+    const double travelled_at_start = result.path_length_m;
+    bool blocked = false;
+    for (std::size_t k = path.size() > 1 ? 1 : 0; k < path.size() && !blocked; ++k) {
+      int steps = 0;
+      while ((path[k] - estimate.position_m).norm() > 0.5 * planning.cell_m && t < params.max_time_s) {
+        if (!step_towards(path[k]) || ++steps > 400) {
+          blocked = true;
+          break;
+        }
+      }
+      if (result.path_length_m - travelled_at_start >= params.replan_every_m) break;
+    }
+    if (blocked) {
+      // Back off a little and replan; after repeated failures the frontier is abandoned by the
+      // map filling in around it.
+      if (++failures > 50) break;
+      const Point2d back = estimate.position_m - 0.3 * Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad));
+      for (int k = 0; k < 10; ++k) step_towards(back);
+    }
+  }
+  result.time_s = t;
+  result.map = grid.ToMap(truth);
+  result.agreement = CompareMaps(result.map, truth);
+  result.pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
+  result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
+  return result;
+}
+
+}  // namespace auf::robot

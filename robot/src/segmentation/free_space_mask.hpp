@@ -1,0 +1,15 @@
+#pragma once
+// Private to robot/: the free-space image of a binary mask (255 = free), for stages that clean a
+// map before segmenting it.
+
+#include <opencv2/core.hpp>
+
+#include "auf/core/types/grid_layers.hpp"
+#include "auf/robot/segmentation/free_space.hpp"
+
+namespace auf::robot::detail {
+
+/// Free-space image of `free_mask` (CV_8U, nonzero = free, Mat row r = grid row r) placed by `geometry`.
+ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geometry, const FreeSpaceParams& params);
+
+}  // namespace auf::robot::detail

@@ -1,0 +1,448 @@
+#include "auf/robot/segmentation/maoris.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "auf/core/error.hpp"
+#include "segmentation/free_space_mask.hpp"
+
+namespace auf::robot {
+
+void SegmentationParams::Validate() const {
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) {
+      throw ConfigError(std::string("SegmentationParams.") + field + " = " + std::to_string(value) + ": " + rule);
+    }
+  };
+  require(gap_close_radius_m >= 0 && gap_close_radius_m <= 1, "gap_close_radius_m", gap_close_radius_m, "must be in [0, 1]");
+  require(ray_open_radius_m >= 0 && ray_open_radius_m <= 1, "ray_open_radius_m", ray_open_radius_m, "must be in [0, 1]");
+  require(max_clutter_area_m2 >= 0, "max_clutter_area_m2", max_clutter_area_m2, "must be >= 0");
+  require(min_free_area_m2 >= 0, "min_free_area_m2", min_free_area_m2, "must be >= 0");
+  require(level_step_m > 0 && level_step_m <= 1, "level_step_m", level_step_m, "must be in (0, 1]");
+  require(ripple_contour_fraction > 0 && ripple_contour_fraction <= 1, "ripple_contour_fraction",
+          ripple_contour_fraction, "must be in (0, 1]");
+  require(merge_passage_ratio >= 0 && merge_passage_ratio <= 1, "merge_passage_ratio", merge_passage_ratio, "must be in [0, 1]");
+  require(merge_value_ratio >= 0 && merge_value_ratio <= 1, "merge_value_ratio", merge_value_ratio, "must be in [0, 1]");
+  require(min_region_area_m2 >= 0, "min_region_area_m2", min_region_area_m2, "must be >= 0");
+}
+
+int CountRegions(const RegionLabels& labels) {
+  std::unordered_set<std::int32_t> ids;
+  for (std::int32_t id : labels.labels) {
+    if (id != 0) ids.insert(id);
+  }
+  return static_cast<int>(ids.size());
+}
+
+namespace {
+
+cv::Mat Disc(int radius_cells) {
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius_cells + 1, 2 * radius_cells + 1));
+}
+
+int Cells(double metres, double resolution_m) { return static_cast<int>(std::lround(metres / resolution_m)); }
+
+// Step 1: the free space worth segmenting (255) from a trinary map.
+cv::Mat CleanFreeSpace(const OccupancyGrid& map, const SegmentationParams& params) {
+  const int w = map.width_cells(), h = map.height_cells();
+  const double res = map.resolution_m();
+  cv::Mat free_mask(h, w, CV_8U), unknown(h, w, CV_8U);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const std::int8_t v = map.cells()[static_cast<std::size_t>(r) * w + c];
+      free_mask.at<std::uint8_t>(r, c) = v == OccupancyGrid::kFree ? 255 : 0;
+      unknown.at<std::uint8_t>(r, c) = v == OccupancyGrid::kUnknown ? 255 : 0;
+    }
+  }
+  // Gaps of unknown between free cells (sparse laser rays, unknown speckle) close; walls never do.
+  if (const int k = Cells(params.gap_close_radius_m, res); k > 0) {
+    cv::Mat closed;
+    cv::morphologyEx(free_mask, closed, cv::MORPH_CLOSE, Disc(k));
+    free_mask |= closed & unknown;
+  }
+  // Small obstacle blobs away from the border (clutter, people, chair legs) do not make rooms.
+  {
+    cv::Mat blocked = free_mask == 0;
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(blocked, labels, stats, centroids, 8, CV_32S);
+    const double max_cells = params.max_clutter_area_m2 / (res * res);
+    std::vector<std::uint8_t> clutter(static_cast<std::size_t>(n), 0);
+    for (int label = 1; label < n; ++label) {
+      const int x = stats.at<int>(label, cv::CC_STAT_LEFT), y = stats.at<int>(label, cv::CC_STAT_TOP);
+      const bool touches_border = x == 0 || y == 0 || x + stats.at<int>(label, cv::CC_STAT_WIDTH) == w ||
+                                  y + stats.at<int>(label, cv::CC_STAT_HEIGHT) == h;
+      clutter[static_cast<std::size_t>(label)] = !touches_border && stats.at<int>(label, cv::CC_STAT_AREA) <= max_cells;
+    }
+    for (int r = 0; r < h; ++r) {
+      const int* row = labels.ptr<int>(r);
+      for (int c = 0; c < w; ++c) {
+        if (clutter[static_cast<std::size_t>(row[c])]) free_mask.at<std::uint8_t>(r, c) = 255;
+      }
+    }
+  }
+  // Thin free strands reaching into unknown space are laser rays through glass and doorways:
+  // open them away. Free space bounded by walls keeps its corners.
+  if (const int k = Cells(params.ray_open_radius_m, res); k > 0) {
+    cv::Mat opened, near_unknown;
+    cv::morphologyEx(free_mask, opened, cv::MORPH_OPEN, Disc(k));
+    cv::dilate(unknown & (free_mask == 0), near_unknown, Disc(2 * k + 1));
+    free_mask = opened | (free_mask & ~near_unknown);
+  }
+  // Free islands too small to be a room.
+  {
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(free_mask, labels, stats, centroids, 4, CV_32S);
+    const double min_cells = params.min_free_area_m2 / (res * res);
+    for (int label = 1; label < n; ++label) {
+      if (stats.at<int>(label, cv::CC_STAT_AREA) < min_cells) free_mask.setTo(0, labels == label);
+    }
+  }
+  return free_mask;
+}
+
+// The zones of a segmentation and their adjacency, merged with a union-find. A zone's value is its
+// mean free-space value (a maximum would let the wider disc of a corridor junction speak for the
+// whole corridor); an edge's passage is the largest clearance on both sides of the shared
+// boundary: half the width of the widest opening between the two zones. (Free-space values are no
+// measure of openings: discs of a large room bulge through a door in a thin wall.)
+class ZoneGraph {
+ public:
+  struct Edge {
+    std::int64_t length = 0;
+    float passage = 0;
+  };
+
+  explicit ZoneGraph(int zones)
+      : parent_(static_cast<std::size_t>(zones)), area_(parent_.size(), 0), contour_(parent_.size(), 0),
+        value_sum_(parent_.size(), 0.0), adjacency_(parent_.size()) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
+
+  // Builds the graph from zone labels (-1 = not free), the free-space image and the clearance
+  // (both metres).
+  static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& value, const cv::Mat& clearance, int zones) {
+    ZoneGraph graph(zones);
+    const int h = zone.rows, w = zone.cols;
+    auto boundary = [&graph](int a, float va, int b, float vb) {
+      if (a == b) return;
+      if (a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
+      if (b >= 0) graph.contour_[static_cast<std::size_t>(b)] += 1;
+      if (a < 0 || b < 0) return;
+      graph.AddEdge(a, b, 1, std::min(va, vb));
+    };
+    for (int r = 0; r < h; ++r) {
+      const int* row = zone.ptr<int>(r);
+      const int* up = r + 1 < h ? zone.ptr<int>(r + 1) : nullptr;
+      const float* vrow = value.ptr<float>(r);
+      const float* crow = clearance.ptr<float>(r);
+      const float* cup = r + 1 < h ? clearance.ptr<float>(r + 1) : nullptr;
+      for (int c = 0; c < w; ++c) {
+        const int a = row[c];
+        if (a >= 0) {
+          graph.area_[static_cast<std::size_t>(a)] += 1;
+          graph.value_sum_[static_cast<std::size_t>(a)] += vrow[c];
+        }
+        boundary(a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
+        boundary(a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f);
+        if (c == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
+        if (r == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
+      }
+    }
+    return graph;
+  }
+
+  int Find(int zone) {
+    auto z = static_cast<std::size_t>(zone);
+    while (parent_[z] != static_cast<int>(z)) {
+      parent_[z] = parent_[static_cast<std::size_t>(parent_[z])];
+      z = static_cast<std::size_t>(parent_[z]);
+    }
+    return static_cast<int>(z);
+  }
+  bool IsRoot(int zone) const { return parent_[static_cast<std::size_t>(zone)] == zone; }
+  int size() const { return static_cast<int>(parent_.size()); }
+  std::int64_t area(int root) const { return area_[static_cast<std::size_t>(root)]; }
+  std::int64_t contour(int root) const { return contour_[static_cast<std::size_t>(root)]; }
+  double value(int root) const {
+    const auto z = static_cast<std::size_t>(root);
+    return area_[z] > 0 ? value_sum_[z] / static_cast<double>(area_[z]) : 0.0;
+  }
+  const std::unordered_map<int, Edge>& neighbours(int root) const { return adjacency_[static_cast<std::size_t>(root)]; }
+
+  // Merges two roots; returns the new root.
+  int Merge(int a, int b) {
+    if (adjacency_[static_cast<std::size_t>(a)].size() < adjacency_[static_cast<std::size_t>(b)].size()) std::swap(a, b);
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+    std::int64_t shared = 0;
+    if (auto it = adjacency_[ia].find(b); it != adjacency_[ia].end()) shared = it->second.length;
+    adjacency_[ia].erase(b);
+    for (const auto& [n, edge] : adjacency_[ib]) {
+      if (n == a) continue;
+      auto& back = adjacency_[static_cast<std::size_t>(n)];
+      back.erase(b);
+      Edge& forward = adjacency_[ia][n];
+      forward.length += edge.length;
+      forward.passage = std::max(forward.passage, edge.passage);
+      back[a] = forward;
+    }
+    adjacency_[ib].clear();
+    parent_[ib] = a;
+    area_[ia] += area_[ib];
+    contour_[ia] += contour_[ib] - 2 * shared;
+    value_sum_[ia] += value_sum_[ib];
+    return a;
+  }
+
+  // Detaches a root from everything (a zone dropped from the segmentation).
+  void Drop(int root) {
+    for (const auto& [n, edge] : adjacency_[static_cast<std::size_t>(root)]) {
+      adjacency_[static_cast<std::size_t>(n)].erase(root);
+    }
+    adjacency_[static_cast<std::size_t>(root)].clear();
+    dropped_.insert(root);
+  }
+  bool IsDropped(int root) const { return dropped_.count(root) != 0; }
+
+ private:
+  void AddEdge(int a, int b, std::int64_t length, float passage) {
+    Edge& ab = adjacency_[static_cast<std::size_t>(a)][b];
+    ab.length += length;
+    ab.passage = std::max(ab.passage, passage);
+    adjacency_[static_cast<std::size_t>(b)][a] = ab;
+  }
+
+  std::vector<int> parent_;
+  std::vector<std::int64_t> area_;
+  std::vector<std::int64_t> contour_;
+  std::vector<double> value_sum_;
+  std::vector<std::unordered_map<int, Edge>> adjacency_;
+  std::unordered_set<int> dropped_;
+};
+
+// Step 4: ripples merge into a larger-valued neighbour they share enough contour with.
+void RemoveRipples(ZoneGraph& graph, double contour_fraction) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int z = 0; z < graph.size(); ++z) {
+      if (!graph.IsRoot(z)) continue;
+      int best = -1;
+      std::int64_t best_length = 0;
+      for (const auto& [n, edge] : graph.neighbours(z)) {
+        if (graph.value(n) < graph.value(z)) continue;
+        if (edge.length > best_length || (edge.length == best_length && n < best)) {
+          best = n;
+          best_length = edge.length;
+        }
+      }
+      if (best >= 0 && static_cast<double>(best_length) >= contour_fraction * static_cast<double>(graph.contour(z))) {
+        graph.Merge(z, best);
+        changed = true;
+      }
+    }
+  }
+}
+
+// Step 5: neighbouring zones of similar value merge, widest passages first.
+void MergeSimilar(ZoneGraph& graph, double passage_ratio, double value_ratio) {
+  struct Candidate {
+    float passage;
+    int a, b;
+  };
+  std::vector<Candidate> candidates;
+  for (int z = 0; z < graph.size(); ++z) {
+    if (!graph.IsRoot(z)) continue;
+    for (const auto& [n, edge] : graph.neighbours(z)) {
+      if (z < n) candidates.push_back({edge.passage, z, n});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.passage != y.passage) return x.passage > y.passage;
+    return x.a != y.a ? x.a < y.a : x.b < y.b;
+  });
+  for (const Candidate& candidate : candidates) {
+    const int a = graph.Find(candidate.a), b = graph.Find(candidate.b);
+    if (a == b) continue;
+    const auto it = graph.neighbours(a).find(b);
+    if (it == graph.neighbours(a).end()) continue;
+    const double low = std::min(graph.value(a), graph.value(b)), high = std::max(graph.value(a), graph.value(b));
+    if (it->second.passage >= passage_ratio * low - 1e-6 && low >= value_ratio * high - 1e-6) graph.Merge(a, b);
+  }
+}
+
+// Step 6: tiny zones join the neighbour with the longest shared boundary; isolated ones go.
+void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
+  std::vector<int> order;
+  for (int z = 0; z < graph.size(); ++z) {
+    if (graph.IsRoot(z) && graph.area(z) < min_cells) order.push_back(z);
+  }
+  std::sort(order.begin(), order.end(), [&graph](int x, int y) {
+    return graph.area(x) != graph.area(y) ? graph.area(x) < graph.area(y) : x < y;
+  });
+  for (int z : order) {
+    const int root = graph.Find(z);
+    if (graph.area(root) >= min_cells || graph.IsDropped(root)) continue;
+    int best = -1;
+    std::int64_t best_length = 0;
+    for (const auto& [n, edge] : graph.neighbours(root)) {
+      if (edge.length > best_length || (edge.length == best_length && n < best)) {
+        best = n;
+        best_length = edge.length;
+      }
+    }
+    if (best < 0) {
+      graph.Drop(root);
+    } else {
+      graph.Merge(root, best);
+    }
+  }
+}
+
+// Labels per cell from the graph's roots, numbered 1..N by first cell; cells outside `keep` get 0.
+RegionLabels Relabel(ZoneGraph& graph, const cv::Mat& zone, const cv::Mat& keep, const GridGeometry& geometry) {
+  RegionLabels out;
+  out.geometry = geometry;
+  out.labels.assign(geometry.size(), 0);
+  std::unordered_map<int, std::int32_t> ids;
+  for (int r = 0; r < zone.rows; ++r) {
+    const int* row = zone.ptr<int>(r);
+    const std::uint8_t* keep_row = keep.ptr<std::uint8_t>(r);
+    for (int c = 0; c < zone.cols; ++c) {
+      if (row[c] < 0 || !keep_row[c]) continue;
+      const int root = graph.Find(row[c]);
+      if (graph.IsDropped(root)) continue;
+      auto [it, inserted] = ids.emplace(root, static_cast<std::int32_t>(ids.size() + 1));
+      out.labels[geometry.Offset({c, r})] = it->second;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params) {
+  params.Validate();
+  AUF_CHECK(!map.empty()) << "empty map";
+  const int w = map.width_cells(), h = map.height_cells();
+  const double res = map.resolution_m();
+  const GridGeometry geometry{w, h, res, map.origin().position_m};
+  const cv::Mat free_mask = CleanFreeSpace(map, params);
+  if (cv::countNonZero(free_mask) == 0) {
+    throw EmptyCoverage("segmentation: the map has no free area of at least " + std::to_string(params.min_free_area_m2) + " m2");
+  }
+  SegmentationResult result;
+  result.cleaned.geometry = geometry;
+  result.cleaned.labels.assign(geometry.size(), 0);
+  cv::Mat distance;
+  cv::distanceTransform(free_mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  result.distance_m.geometry = geometry;
+  result.distance_m.values.assign(geometry.size(), 0.0);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const std::size_t at = geometry.Offset({c, r});
+      result.cleaned.labels[at] = free_mask.at<std::uint8_t>(r, c) ? 1 : 0;
+      result.distance_m.values[at] = distance.at<float>(r, c) * res;
+    }
+  }
+  FreeSpaceParams free_space_params;
+  free_space_params.level_step_m = params.level_step_m;
+  result.free_space_m = detail::FreeSpaceFromMask(free_mask, geometry, free_space_params);
+
+  // Step 3: zones of equal value (4-connected). A door in a thin wall lets the discs of a room
+  // bulge into the next one, so two rooms of equal value would touch through the doorway and form
+  // one zone: a zone is therefore grown from its cores (cells whose clearance is at least
+  // merge_passage_ratio of the zone's value) and split where cores only meet through necks.
+  cv::Mat level(h, w, CV_32S), value(h, w, CV_32F);
+  cv::Mat strong(h, w, CV_8U);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const double v = result.free_space_m.values[geometry.Offset({c, r})];
+      value.at<float>(r, c) = static_cast<float>(v);
+      const bool is_free = free_mask.at<std::uint8_t>(r, c) != 0;
+      level.at<int>(r, c) = is_free ? static_cast<int>(std::lround(v / params.level_step_m)) : -1;
+      strong.at<std::uint8_t>(r, c) =
+          is_free && distance.at<float>(r, c) * res >= params.merge_passage_ratio * v - 1e-6 ? 1 : 0;
+    }
+  }
+  cv::Mat zone(h, w, CV_32S, cv::Scalar(-1));
+  int zones = 0;
+  {
+    auto neighbours = [w, h](const cv::Point& p, cv::Point* out) {
+      int n = 0;
+      if (p.x + 1 < w) out[n++] = {p.x + 1, p.y};
+      if (p.x > 0) out[n++] = {p.x - 1, p.y};
+      if (p.y + 1 < h) out[n++] = {p.x, p.y + 1};
+      if (p.y > 0) out[n++] = {p.x, p.y - 1};
+      return n;
+    };
+    // Flood fill of the equal-level cells reachable from `seed` (through strong cells only when
+    // `strong_only`); returns the cells filled.
+    std::vector<cv::Point> stack;
+    auto fill = [&](const cv::Point& seed, bool strong_only, int id, std::vector<cv::Point>* filled) {
+      const int lv = level.at<int>(seed);
+      stack.assign(1, seed);
+      zone.at<int>(seed) = id;
+      if (filled) filled->push_back(seed);
+      cv::Point next[4];
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        const int n = neighbours(p, next);
+        for (int k = 0; k < n; ++k) {
+          const cv::Point& q = next[k];
+          if (level.at<int>(q) != lv || zone.at<int>(q) >= 0 || (strong_only && !strong.at<std::uint8_t>(q))) continue;
+          zone.at<int>(q) = id;
+          if (filled) filled->push_back(q);
+          stack.push_back(q);
+        }
+      }
+    };
+    // Cores, then the rest of each level zone grown from them breadth-first.
+    std::vector<cv::Point> frontier;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        if (level.at<int>(r, c) >= 0 && strong.at<std::uint8_t>(r, c) && zone.at<int>(r, c) < 0) {
+          fill(cv::Point(c, r), true, zones++, &frontier);
+        }
+      }
+    }
+    for (std::size_t head = 0; head < frontier.size(); ++head) {
+      const cv::Point p = frontier[head];
+      cv::Point next[4];
+      const int n = neighbours(p, next);
+      for (int k = 0; k < n; ++k) {
+        const cv::Point& q = next[k];
+        if (level.at<int>(q) != level.at<int>(p) || zone.at<int>(q) >= 0) continue;
+        zone.at<int>(q) = zone.at<int>(p);
+        frontier.push_back(q);
+      }
+    }
+    // Level zones without a core (ripples in corners) stay whole.
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        if (level.at<int>(r, c) >= 0 && zone.at<int>(r, c) < 0) fill(cv::Point(c, r), false, zones++, nullptr);
+      }
+    }
+  }
+  cv::Mat clearance_m = distance * res;
+  ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, zones);
+  cv::Mat original_free(h, w, CV_8U);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) original_free.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 1 : 0;
+  }
+  result.grouped = Relabel(graph, zone, free_mask, geometry);
+  RemoveRipples(graph, params.ripple_contour_fraction);
+  result.ripples_removed = Relabel(graph, zone, free_mask, geometry);
+  MergeSimilar(graph, params.merge_passage_ratio, params.merge_value_ratio);
+  result.merged = Relabel(graph, zone, free_mask, geometry);
+  RemoveTinyZones(graph, static_cast<std::int64_t>(std::ceil(params.min_region_area_m2 / (res * res))));
+  result.regions = Relabel(graph, zone, original_free, geometry);
+  result.region_count = CountRegions(result.regions);
+  return result;
+}
+
+}  // namespace auf::robot

@@ -1,0 +1,99 @@
+// Benchmarks of AuF's initialization: the free-space image and the whole segmentation on the real
+// maps of ../shared/data/maps (ipa office_g is the 4.7 Mpx case the MAORIS reference could not
+// finish), and map discovery on the default floors. Built with the tests, never run as a test:
+// `build/tests/auf_bench_segmentation` (one thread; peak memory is printed as max_rss_mb).
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <filesystem>
+
+#include "auf/core/io/map_io.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
+#include "auf/core/rng.hpp"
+#include "auf/robot/map_discovery/discovery.hpp"
+#include "auf/robot/segmentation/free_space.hpp"
+#include "auf/robot/segmentation/maoris.hpp"
+#include "auf/robot/world/ap_placement.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kMaps = fs::path(AUF_SHARED_DATA_DIR) / "maps" / "ipa";
+
+auf::OccupancyGrid ReadIpaMap(const std::string& name) {
+  auf::RosMapMetadata metadata;
+  metadata.image = kMaps / (name + ".png");
+  metadata.resolution_m = 0.05;
+  metadata.free_thresh = 5.5 / 255.0;  // gray >= 250 free, as `auf segment`
+  return auf::ReadMapImage(metadata);
+}
+
+double MaxRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+void BM_Segmentation(benchmark::State& state, const std::string& name) {
+  if (!fs::exists(kMaps / (name + ".png"))) {
+    state.SkipWithError("../shared/data/maps is absent");
+    return;
+  }
+  const auf::OccupancyGrid map = ReadIpaMap(name);
+  int regions = 0;
+  for (auto _ : state) regions = auf::robot::SegmentMap(map).region_count;
+  state.counters["regions"] = regions;
+  state.counters["megapixels"] = static_cast<double>(map.cells().size()) / 1e6;
+  state.counters["max_rss_mb"] = MaxRssMb();
+}
+
+void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
+  if (!fs::exists(kMaps / (name + ".png"))) {
+    state.SkipWithError("../shared/data/maps is absent");
+    return;
+  }
+  const auf::OccupancyGrid map = ReadIpaMap(name);
+  for (auto _ : state) benchmark::DoNotOptimize(auf::robot::ComputeFreeSpaceImage(map));
+  state.counters["max_rss_mb"] = MaxRssMb();
+}
+
+// Discovery of a default floor: wall time of the simulation, and the quality figures the issue
+// asks for (simulated exploration time, cell accuracies, pose error).
+void BM_DiscoverDefaultFloor(benchmark::State& state) {
+  const auf::ScenarioParams scenario = auf::DefaultScenario();
+  const int index = static_cast<int>(state.range(0));
+  auf::Rng floor_rng(scenario.seed);
+  const auf::Floor floor = auf::robot::GenerateFloor(scenario.floors[static_cast<std::size_t>(index)], index, floor_rng);
+  auf::Point2d start = auf::Point2d::Zero();
+  for (const auf::Room& room : floor.plan.rooms) {
+    if (room.kind == "corridor" || room.kind == "square") {
+      start = (room.min_m + room.max_m) / 2;
+      break;
+    }
+  }
+  auf::robot::DiscoveryResult result;
+  for (auto _ : state) {
+    auf::Rng rng(7);
+    result = auf::robot::DiscoverMap(floor.map, auf::Pose2d{start, 0.0}, auf::robot::DiscoveryParams{}, rng);
+  }
+  state.SetLabel(floor.plan.name);
+  state.counters["sim_time_min"] = result.time_s / 60.0;
+  state.counters["path_m"] = result.path_length_m;
+  state.counters["free_cell_accuracy"] = result.agreement.free_cell_accuracy;
+  state.counters["wall_cell_accuracy"] = result.agreement.wall_cell_accuracy;
+  state.counters["pose_error_mean_m"] = result.pose_error_mean_m;
+  state.counters["complete"] = result.complete ? 1 : 0;
+}
+
+BENCHMARK_CAPTURE(BM_FreeSpaceImage, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Segmentation, Freiburg52_scan, std::string("Freiburg52_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, lab_a_scan, std::string("lab_a_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_a, std::string("office_a"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DiscoverDefaultFloor)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

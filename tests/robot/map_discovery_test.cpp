@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "auf/core/error.hpp"
+#include "auf/robot/map_discovery/discovery.hpp"
+#include "auf/robot/map_discovery/laser.hpp"
+
+namespace auf::robot {
+namespace {
+
+// A 10 x 6 m hall with a 0.1 m wall at x = 6 m, a 1 m door in it, and a 1 m unknown margin.
+OccupancyGrid Hall() {
+  const double res = 0.05;
+  OccupancyGrid map(240, 160, res, Pose2d{Point2d(-1, -1), 0}, OccupancyGrid::kUnknown);
+  for (int r = 0; r < 160; ++r) {
+    for (int c = 0; c < 240; ++c) {
+      const Point2d p = map.CellCenter({c, r});
+      const bool inside = p.x() > 0 && p.x() < 10 && p.y() > 0 && p.y() < 6;
+      const bool outer_wall = !inside && p.x() > -0.1 && p.x() < 10.1 && p.y() > -0.1 && p.y() < 6.1;
+      const bool inner_wall = inside && p.x() > 6 && p.x() < 6.1 && !(p.y() > 2.5 && p.y() < 3.5);
+      if (outer_wall || inner_wall) map.at({c, r}) = OccupancyGrid::kOccupied;
+      else if (inside) map.at({c, r}) = OccupancyGrid::kFree;
+    }
+  }
+  return map;
+}
+
+TEST(Laser, RangesMatchTheGeometryWithinTheNoise) {
+  const OccupancyGrid map = Hall();
+  LaserParams params;
+  params.dropout_probability = 0;
+  Rng rng(3);
+  const LaserScan scan = SimulateLaserScan(map, Pose2d{Point2d(2.0, 3.0), 0.0}, params, rng);
+  ASSERT_EQ(scan.ranges_m.size(), 1081u);
+  // Beam 540 looks along the heading (+x) towards the inner wall at x = 6 m... through the door
+  // (y = 3 is in the door), so it ends on the far wall at x = 10 m.
+  EXPECT_NEAR(scan.ranges_m[540], 8.0, 0.08);
+  // 90 degrees left (beam 900): the wall at y = 6 m.
+  EXPECT_NEAR(scan.ranges_m[900], 3.0, 0.08);
+  // 90 degrees right (beam 180): the wall at y = 0.
+  EXPECT_NEAR(scan.ranges_m[180], 3.0, 0.08);
+  // Same seed, same bytes.
+  Rng again(3);
+  EXPECT_EQ(SimulateLaserScan(map, Pose2d{Point2d(2.0, 3.0), 0.0}, params, again).ranges_m, scan.ranges_m);
+}
+
+TEST(Laser, DropsAboutTheConfiguredShareOfBeams) {
+  const OccupancyGrid map = Hall();
+  const LaserParams params;  // 1.5 % dropouts
+  Rng rng(4);
+  int dropped = 0, beams = 0;
+  for (int k = 0; k < 40; ++k) {
+    const LaserScan scan = SimulateLaserScan(map, Pose2d{Point2d(3.0, 3.0), 0.1 * k}, params, rng);
+    for (float r : scan.ranges_m) {
+      ++beams;
+      dropped += r == 0.0f ? 1 : 0;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(dropped) / beams, 0.015, 0.005);
+}
+
+TEST(Odometry, IsExactWithoutNoiseAndDriftsWithIt) {
+  OdometryParams exact;
+  exact.rotation_from_rotation = exact.rotation_from_translation = 0;
+  exact.translation_from_translation = exact.translation_from_rotation = 0;
+  exact.translation_scale_error = exact.rotation_scale_error = 0;
+  Rng rng(5);
+  const Pose2d a{Point2d(1, 1), 0.3}, b{Point2d(1.4, 1.2), 0.5};
+  const Pose2d read = SampleOdometry(a, b, a, exact, rng);
+  EXPECT_NEAR(read.position_m.x(), b.position_m.x(), 1e-12);
+  EXPECT_NEAR(read.position_m.y(), b.position_m.y(), 1e-12);
+  EXPECT_NEAR(read.yaw_rad, b.yaw_rad, 1e-12);
+  // With the default noise, 20 m straight in 5 cm steps ends some centimetres off, not metres.
+  Pose2d truth{Point2d(0, 0), 0}, odometry = truth;
+  for (int k = 0; k < 400; ++k) {
+    const Pose2d next{truth.position_m + Point2d(0.05, 0), 0};
+    odometry = SampleOdometry(truth, next, odometry, OdometryParams{}, rng);
+    truth = next;
+  }
+  const double error = (odometry.position_m - truth.position_m).norm();
+  EXPECT_GT(error, 0.05);
+  EXPECT_LT(error, 3.0);
+}
+
+TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
+  const OccupancyGrid truth = Hall();
+  Rng rng(11);
+  const DiscoveryResult result = DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, DiscoveryParams{}, rng);
+  EXPECT_TRUE(result.complete);
+  EXPECT_GT(result.agreement.free_cell_accuracy, 0.95);
+  EXPECT_GT(result.agreement.wall_cell_accuracy, 0.85);  // within one cell; the default floors are measured in the bench
+  EXPECT_LT(result.pose_error_max_m, 0.2);
+  EXPECT_GT(result.path_length_m, 1.0);
+  EXPECT_GT(result.time_s, result.path_length_m / DiscoveryParams{}.speed_mps);
+  // The back room (behind the wall at x = 6 m) was seen.
+  EXPECT_EQ(result.map.at(*result.map.CellAt(Point2d(8.0, 1.0))), OccupancyGrid::kFree);
+  // Deterministic.
+  Rng again(11);
+  EXPECT_EQ(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, DiscoveryParams{}, again).map.cells(), result.map.cells());
+}
+
+TEST(MapDiscovery, RejectsAStartInAWallAndBadParams) {
+  const OccupancyGrid truth = Hall();
+  Rng rng(1);
+  EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(6.05, 1.0), 0.0}, DiscoveryParams{}, rng), RegionUnreachable);
+  DiscoveryParams bad;
+  bad.speed_mps = 0;
+  EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad, rng), ConfigError);
+}
+
+}  // namespace
+}  // namespace auf::robot

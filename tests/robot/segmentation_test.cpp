@@ -1,0 +1,215 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/raster_image_io.hpp"
+#include "auf/robot/segmentation/evaluation.hpp"
+#include "auf/robot/segmentation/maoris.hpp"
+#include "support/test_support.hpp"
+
+namespace auf::robot {
+namespace {
+
+// A corridor (y in [0, 2) m) along x in [0, 12) m with three 4 x 4 m rooms above it (y in
+// [2.2, 6.2) m), each behind a 0.9 m door; walls 0.2 m thick, drawn at any resolution.
+OccupancyGrid CorridorWithRooms(double res, double wall_m = 0.2) {
+  const double width_m = 12.4, height_m = 6.6;
+  const int w = static_cast<int>(std::lround(width_m / res)), h = static_cast<int>(std::lround(height_m / res));
+  OccupancyGrid map(w, h, res, {}, OccupancyGrid::kOccupied);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const double x = (c + 0.5) * res - 0.2, y = (r + 0.5) * res - 0.2;
+      const bool corridor = x >= 0 && x < 12 && y >= 0 && y < 2;
+      const int room = static_cast<int>(std::floor(x / 4));
+      const double room_x = x - room * 4;
+      const bool in_room = x >= 0 && x < 12 && y >= 2 + wall_m && y < 6.2 && room_x >= wall_m / 2 && room_x < 4 - wall_m / 2;
+      const bool door = x >= 0 && x < 12 && y >= 2 && y < 2 + wall_m && std::abs(room_x - 2) < 0.45;
+      if (corridor || in_room || door) map.at({c, r}) = OccupancyGrid::kFree;
+    }
+  }
+  return map;
+}
+
+std::int32_t LabelAt(const RegionLabels& labels, const Point2d& p) { return labels.at(*labels.geometry.CellAt(p)); }
+
+TEST(Segmentation, FindsTheRoomsAndTheCorridor) {
+  const OccupancyGrid map = CorridorWithRooms(0.05);
+  const SegmentationResult result = SegmentMap(map);
+  EXPECT_EQ(result.region_count, 4);
+  std::set<std::int32_t> rooms;
+  for (double x : {1.8, 5.8, 9.8}) rooms.insert(LabelAt(result.regions, {x, 4.4}));
+  EXPECT_EQ(rooms.size(), 3u);
+  EXPECT_EQ(rooms.count(0), 0u);
+  const std::int32_t corridor = LabelAt(result.regions, {0.5, 1.0});
+  EXPECT_NE(corridor, 0);
+  EXPECT_EQ(LabelAt(result.regions, {11.5, 1.0}), corridor);
+  EXPECT_EQ(rooms.count(corridor), 0u);
+  // Stages shrink: many zones of equal value, fewer after ripples, the regions at the end.
+  EXPECT_GT(CountRegions(result.grouped), CountRegions(result.ripples_removed));
+  EXPECT_GE(CountRegions(result.ripples_removed), CountRegions(result.merged));
+  EXPECT_GE(CountRegions(result.merged), result.region_count);
+  // The free-space image of a 2 m corridor is 1 m along its middle; rooms reach 1.9 m.
+  EXPECT_NEAR(result.free_space_m.Sample({6.0, 1.0}), 1.0, 0.051);
+  EXPECT_NEAR(result.free_space_m.Sample({5.8, 4.4}), 1.9, 0.051);
+  // Labels cover only the map's free cells.
+  for (std::size_t i = 0; i < map.cells().size(); ++i) {
+    if (map.cells()[i] != OccupancyGrid::kFree) {
+      ASSERT_EQ(result.regions.labels[i], 0);
+    }
+  }
+}
+
+TEST(Segmentation, SplitsRoomsBehindDoorsInThinWalls) {
+  // Two-cell walls: each room's discs bulge through its door into the corridor.
+  const OccupancyGrid map = CorridorWithRooms(0.05, 0.1);
+  const SegmentationResult result = SegmentMap(map);
+  EXPECT_EQ(result.region_count, 4);
+  EXPECT_NE(LabelAt(result.regions, {1.8, 4.4}), LabelAt(result.regions, {5.8, 4.4}));
+}
+
+TEST(Segmentation, TheSameParametersHoldAtAnyResolution) {
+  for (double res : {0.025, 0.05, 0.1}) {
+    EXPECT_EQ(SegmentMap(CorridorWithRooms(res)).region_count, 4) << res << " m per cell";
+  }
+}
+
+TEST(Segmentation, CleansRaysAndSpeckleOfRawSlamMaps) {
+  OccupancyGrid map = CorridorWithRooms(0.05);
+  // Unknown space beyond the south wall, with laser rays (one-cell free lines) reaching into it
+  // through gaps, unknown speckle and a chair leg inside a room.
+  OccupancyGrid raw(map.width_cells(), map.height_cells() + 80, 0.05, Pose2d{Point2d(0, -4.0), 0}, OccupancyGrid::kUnknown);
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) raw.at({c, r + 80}) = map.at({c, r});
+  }
+  for (int ray = 0; ray < 8; ++ray) {
+    const int c0 = 20 + ray * 28;
+    raw.at({c0, 80}) = OccupancyGrid::kFree;  // a gap in the wall
+    for (int k = 1; k < 70; ++k) raw.at({c0 + (ray % 3 - 1) * k / 4, 80 - k}) = OccupancyGrid::kFree;
+  }
+  raw.at({60, 80 + 20}) = OccupancyGrid::kUnknown;
+  raw.at({61, 80 + 20}) = OccupancyGrid::kUnknown;
+  raw.at({36, 80 + 90}) = OccupancyGrid::kOccupied;
+  const SegmentationResult result = SegmentMap(raw);
+  EXPECT_EQ(result.region_count, 4);
+  EXPECT_EQ(LabelAt(result.regions, {1.0, -2.0}), 0) << "a laser ray became a region";
+  EXPECT_NE(LabelAt(result.regions, {1.8, 4.4}), 0);
+}
+
+TEST(Segmentation, IsDeterministicAndRejectsBadInput) {
+  const OccupancyGrid map = CorridorWithRooms(0.05);
+  EXPECT_EQ(SegmentMap(map).regions.labels, SegmentMap(map).regions.labels);
+  EXPECT_THROW(SegmentMap(OccupancyGrid(50, 50, 0.05, {}, OccupancyGrid::kOccupied)), EmptyCoverage);
+  SegmentationParams bad;
+  bad.merge_value_ratio = 1.5;
+  try {
+    SegmentMap(map, bad);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("merge_value_ratio"), std::string::npos) << e.what();
+  }
+}
+
+// Ground truth image of CorridorWithRooms at 0.05 m: free cells white, the door cells closed by
+// a black line, everything else black; image row 0 = the grid's top row.
+RasterImage GroundTruthImage(const OccupancyGrid& map) {
+  RasterImage image;
+  image.width_px = map.width_cells();
+  image.height_px = map.height_cells();
+  image.channels = 1;
+  image.pixels.assign(static_cast<std::size_t>(image.width_px) * image.height_px, 0);
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) {
+      const Point2d p = map.CellCenter({c, r});
+      const bool door = p.y() >= 2.2 && p.y() < 2.4;  // the door cells (layout y in [2, 2.2) m)
+      if (map.at({c, r}) == OccupancyGrid::kFree && !door) {
+        image.pixels[static_cast<std::size_t>(map.height_cells() - 1 - r) * image.width_px + c] = 255;
+      }
+    }
+  }
+  return image;
+}
+
+TEST(SegmentationEvaluation, PerfectSegmentationScoresOneAndAMergeScoresLess) {
+  const OccupancyGrid map = CorridorWithRooms(0.05);
+  const GridGeometry geometry{map.width_cells(), map.height_cells(), 0.05, map.origin().position_m};
+  const GroundTruth truth = GroundTruthFromImage(GroundTruthImage(map), geometry);
+  EXPECT_EQ(truth.room_count, 4);
+  const SegmentationScores perfect = EvaluateSegmentation(truth.ipa_rooms, truth);
+  EXPECT_DOUBLE_EQ(perfect.recall_mean, 1.0);
+  EXPECT_DOUBLE_EQ(perfect.precision_mean, 1.0);
+  EXPECT_GT(perfect.mcc, 0.98);
+  EXPECT_EQ(perfect.segments, 4);
+  EXPECT_EQ(perfect.matched, 4);
+  // Our segmentation of the map: near-perfect (door cells are extra precision losses only).
+  const SegmentationScores ours = EvaluateSegmentation(SegmentMap(map).regions, truth);
+  EXPECT_GT(ours.mcc, 0.95);
+  EXPECT_GT(ours.recall_mean, 0.97);
+  EXPECT_GT(ours.precision_mean, 0.97);
+  // Two rooms merged: one of them is left unmatched and adds 0 to the mean.
+  RegionLabels merged = truth.ipa_rooms;
+  const std::int32_t a = LabelAt(merged, {1.8, 4.4}), b = LabelAt(merged, {5.8, 4.4});
+  for (std::int32_t& id : merged.labels) {
+    if (id == b) id = a;
+  }
+  const SegmentationScores worse = EvaluateSegmentation(merged, truth);
+  EXPECT_EQ(worse.matched, 3);
+  EXPECT_LT(worse.mcc, 0.8);
+  EXPECT_LT(worse.precision_mean, 0.95);
+  EXPECT_DOUBLE_EQ(worse.recall_mean, 1.0);
+}
+
+TEST(SegmentationEvaluation, ColourGroundTruthDropsStrayColoursAndAlignsSizes) {
+  // Two flat colour rooms, a stray anti-aliased colour of 20 px, and the image 1 px wider and
+  // taller than the grid (ROSE2's GTs): aligned at the top-left corner and cropped.
+  RasterImage image;
+  image.width_px = 41;
+  image.height_px = 31;
+  image.channels = 3;
+  image.pixels.assign(static_cast<std::size_t>(41) * 31 * 3, 0);
+  auto paint = [&image](int x, int y, std::uint32_t rgb) {
+    const std::size_t at = (static_cast<std::size_t>(y) * 41 + x) * 3;
+    image.pixels[at] = static_cast<std::uint8_t>(rgb >> 16);
+    image.pixels[at + 1] = static_cast<std::uint8_t>(rgb >> 8);
+    image.pixels[at + 2] = static_cast<std::uint8_t>(rgb);
+  };
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 40; ++x) paint(x, y, x < 20 ? 0xff0000u : 0x00ff00u);
+  }
+  for (int k = 0; k < 20; ++k) paint(k, 0, 0x123456u);
+  const GridGeometry geometry{40, 30, 0.05, Point2d::Zero()};
+  const GroundTruth truth = GroundTruthFromImage(image, geometry);
+  EXPECT_EQ(truth.room_count, 2);
+  EXPECT_EQ(truth.ipa_rooms.labels.size(), geometry.size());
+  EXPECT_EQ(truth.ipa_rooms.at({0, 29}), 0);  // the stray colour (image row 0 = grid top row)
+  EXPECT_NE(truth.ipa_rooms.at({0, 0}), truth.ipa_rooms.at({39, 0}));
+  EXPECT_THROW(EvaluateSegmentation(RegionLabels{GridGeometry{10, 10, 0.05, {}}, std::vector<std::int32_t>(100, 1)}, truth),
+               InputError);
+}
+
+TEST(SegmentationEvaluation, RealMapsFromTheSharedSet) {
+  AUF_SKIP_WITHOUT_SHARED_DATA(shared);
+  const auto dir = shared / "maps" / "ipa";
+  if (!std::filesystem::exists(dir / "Freiburg52_scan.png")) GTEST_SKIP() << "ipa maps are absent";
+  // Read as `auf segment` does: gray >= 250 free, at 0.05 m per pixel.
+  const RasterImage image = ReadRasterImage(dir / "Freiburg52_scan.png");
+  OccupancyGrid map(image.width_px, image.height_px, 0.05, {}, OccupancyGrid::kUnknown);
+  for (int y = 0; y < image.height_px; ++y) {
+    for (int x = 0; x < image.width_px; ++x) {
+      const std::uint8_t g = image.Gray(x, y);
+      map.at({x, image.height_px - 1 - y}) = g >= 250 ? OccupancyGrid::kFree : g < 89 ? OccupancyGrid::kOccupied : OccupancyGrid::kUnknown;
+    }
+  }
+  const SegmentationResult result = SegmentMap(map);
+  const GroundTruth truth = GroundTruthFromImage(ReadRasterImage(dir / "Freiburg52_scan_gt_segmentation.png"), result.regions.geometry);
+  const SegmentationScores scores = EvaluateSegmentation(result.regions, truth);
+  EXPECT_EQ(truth.room_count, 10);
+  EXPECT_GT(scores.mcc, 0.9);
+  EXPECT_GT(scores.recall_mean, 0.95);
+  EXPECT_GT(scores.precision_mean, 0.95);
+  EXPECT_NEAR(result.region_count, truth.room_count, 2);
+}
+
+}  // namespace
+}  // namespace auf::robot
