@@ -97,7 +97,8 @@ class LogOddsGrid {
  public:
   LogOddsGrid(const OccupancyGrid& like, const DiscoveryParams& params)
       : w_(like.width_cells()), h_(like.height_cells()), res_(like.resolution_m()),
-        origin_(like.origin().position_m), params_(params), cells_(static_cast<std::size_t>(w_) * h_, 0.0f) {}
+        origin_(like.origin().position_m), params_(params), cells_(static_cast<std::size_t>(w_) * h_, 0.0f),
+        hit_sum_(cells_.size(), Point2d::Zero()), hits_(cells_.size(), 0) {}
 
   // Beams of `scan` from `pose`; returns nothing, updates the cells each beam crosses.
   void Integrate(const LaserScan& scan, const Pose2d& pose) {
@@ -108,8 +109,13 @@ class LogOddsGrid {
       if (range <= 0) continue;  // no return: nothing known along it
       const double angle = pose.yaw_rad - params_.laser.fov_rad / 2 + static_cast<double>(k) * step;
       const double x1 = x0 + std::cos(angle) * range / res_, y1 = y0 + std::sin(angle) * range / res_;
-      Trace(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)), static_cast<int>(std::floor(x1)),
-            static_cast<int>(std::floor(y1)));
+      const int c1 = static_cast<int>(std::floor(x1)), r1 = static_cast<int>(std::floor(y1));
+      Trace(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)), c1, r1);
+      if (c1 >= 0 && r1 >= 0 && c1 < w_ && r1 < h_) {
+        const std::size_t at = static_cast<std::size_t>(r1) * w_ + c1;
+        hit_sum_[at] += origin_ + res_ * Point2d(x1, y1);
+        ++hits_[at];
+      }
     }
   }
 
@@ -128,6 +134,10 @@ class LogOddsGrid {
 
   int width() const { return w_; }
   int height() const { return h_; }
+  /// Where the beams ending in a cell ended, on average: the wall surface, not the cell centre
+  /// (matching against cell centres biases ICP by up to half a cell towards the visible walls).
+  Point2d SurfacePoint(std::size_t at) const { return hit_sum_[at] / static_cast<double>(std::max<std::uint32_t>(1, hits_[at])); }
+  bool HasHits(std::size_t at) const { return hits_[at] > 0; }
 
  private:
   void Add(int c, int r, float delta) {
@@ -161,6 +171,8 @@ class LogOddsGrid {
   Point2d origin_;
   const DiscoveryParams& params_;
   std::vector<float> cells_;
+  std::vector<Point2d> hit_sum_;
+  std::vector<std::uint32_t> hits_;
 };
 
 // Scan endpoints in the map frame for a pose.
@@ -369,17 +381,25 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
     if (params.scan_matching && result.scans_mapped > 0) {
-      // Scan-to-map ICP: the scan placed at the estimate against nearby occupied cells.
+      // Scan-to-map ICP: the scan placed at the estimate against the wall surfaces mapped within
+      // laser range, one surface point per 2 x 2 cells (surface points, not cell centres, so the
+      // thinning adds no bias).
       auto target = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-      const OccupancyGrid& like = truth;
       const int radius_cells = static_cast<int>(params.icp_target_radius_m / res);
-      const auto centre = like.CellAt(estimate.position_m);
-      if (centre) {
-        for (int r = std::max(0, centre->row - radius_cells); r < std::min(grid.height(), centre->row + radius_cells); ++r) {
-          for (int c = std::max(0, centre->col - radius_cells); c < std::min(grid.width(), centre->col + radius_cells); ++c) {
-            if (grid.State(static_cast<std::size_t>(r) * grid.width() + c) == OccupancyGrid::kOccupied) {
-              const Point2d p = like.origin().position_m + Point2d((c + 0.5) * res, (r + 0.5) * res);
-              target->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f));
+      if (const auto centre = truth.CellAt(estimate.position_m)) {
+        const int r0 = std::max(0, centre->row - radius_cells) & ~1, c0 = std::max(0, centre->col - radius_cells) & ~1;
+        const int r1 = std::min(grid.height(), centre->row + radius_cells), c1 = std::min(grid.width(), centre->col + radius_cells);
+        for (int r = r0; r < r1; r += 2) {
+          for (int c = c0; c < c1; c += 2) {
+            for (int k = 0; k < 4; ++k) {
+              const int rr = r + k / 2, cc = c + k % 2;
+              if (rr >= grid.height() || cc >= grid.width()) continue;
+              const std::size_t at = static_cast<std::size_t>(rr) * grid.width() + cc;
+              if (grid.State(at) == OccupancyGrid::kOccupied && grid.HasHits(at)) {
+                const Point2d p = grid.SurfacePoint(at);
+                target->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f));
+                break;
+              }
             }
           }
         }
@@ -388,8 +408,14 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       if (target->size() > 100 && source->size() > 50) {
         icp.setInputSource(source);
         icp.setInputTarget(target);
+        // Coarse to fine: wide correspondences absorb the odometry error, narrow ones keep
+        // points that found no wall of theirs out of the fit.
         pcl::PointCloud<pcl::PointXYZ> aligned;
+        icp.setMaxCorrespondenceDistance(params.icp_max_correspondence_m);
         icp.align(aligned);
+        Eigen::Matrix4f guess = icp.getFinalTransformation();
+        icp.setMaxCorrespondenceDistance(params.icp_max_correspondence_m / 4);
+        icp.align(aligned, guess);
         if (icp.hasConverged()) {
           const Eigen::Matrix4f m = icp.getFinalTransformation();
           const double yaw = std::atan2(m(1, 0), m(0, 0));
@@ -419,9 +445,9 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     last_scan_true = true_pose;
   };
 
-  // One control step toward `target` (map frame, estimated): turn in place when far off heading.
-  auto step_towards = [&](const Point2d& target) -> bool {
-    const Point2d to = target - estimate.position_m;
+  // One control step toward `goal` (map frame, estimated): turn in place when far off heading.
+  auto step_towards = [&](const Point2d& goal) -> bool {
+    const Point2d to = goal - estimate.position_m;
     const double heading_error = WrapAngle(std::atan2(to.y(), to.x()) - estimate.yaw_rad);
     const double dt = params.control_period_s;
     double v = 0, omega = std::clamp(2.0 * heading_error, -params.turn_rate_radps, params.turn_rate_radps);

@@ -41,7 +41,7 @@ struct DiscoveryParams {
   bool scan_matching = true;            ///< ICP corrections (off: odometry only).
   double icp_max_correspondence_m = 0.5;
   int icp_iterations = 25;
-  double icp_target_radius_m = 15.0;    ///< Map points within this of the robot are matched.
+  double icp_target_radius_m = 30.0;    ///< Map points within this of the robot (laser range) are matched.
   void Validate() const;
 };
 
