@@ -19,6 +19,8 @@
 #include "auf/core/version.hpp"
 #include "auf/core/io/radio_study_json.hpp"
 #include "auf/core/io/raster_image_io.hpp"
+#include "auf/core/io/coverage_path_json.hpp"
+#include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/inflation/inflation.hpp"
 #include "auf/robot/radio/studies.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
@@ -66,7 +68,12 @@ RegionLabels FoldTo16Bit(RegionLabels labels) {
 /// MAORIS segmentation of the reachable free space. Stage layers go to floors/ for the report:
 /// NAME_inflated.yaml/.pgm, NAME_free_space_mm.png (16-bit, millimetres) and
 /// NAME_regions_{grouped,ripples,final}.png (16-bit labels).
-void SegmentFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const OccupancyGrid& map) {
+struct FloorInitialization {
+  robot::InflatedMap inflated;
+  RegionLabels regions;
+};
+
+FloorInitialization SegmentFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const OccupancyGrid& map) {
   Stopwatch watch;
   const robot::InflationParams inflation_params;
   const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
@@ -104,6 +111,31 @@ void SegmentFloor(RunWriter& writer, Metrics& metrics, const std::string& name, 
   const double seconds = watch.Seconds();
   metrics.Set("compute." + name + ".segmentation_s", seconds);
   writer.RecordTiming("segmentation." + name, seconds);
+  return {inflated, result.regions};
+}
+
+/// The survey plan of a segmented floor (paper Fig. 2 g-h): floors/NAME_plan.json and the plan.*
+/// metrics, with the turns an axis-aligned boustrophedon over the same regions would make.
+void PlanFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const FloorInitialization& floor) {
+  Stopwatch watch;
+  const robot::CoveragePlannerParams params;
+  const robot::CoveragePlan plan = robot::PlanCoverage(floor.regions, floor.inflated, params);
+  const double seconds = watch.Seconds();
+  robot::CoveragePlannerParams axis_aligned = params;
+  axis_aligned.grid.axis = robot::AxisMethod::kAxisAligned;
+  const robot::CoveragePlan plain = robot::PlanCoverage(floor.regions, floor.inflated, axis_aligned);
+  WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_plan.json"), CoveragePathToJson(plan.path).dump(1) + "\n");
+  const std::string prefix = "plan." + name;
+  metrics.Set(prefix + ".coverage_pct", plan.coverage_pct);
+  metrics.Set(prefix + ".turns", plan.turns);
+  metrics.Set(prefix + ".turns_axis_aligned", plain.turns);
+  metrics.Set(prefix + ".path_length_m", plan.path_length_m);
+  metrics.Set(prefix + ".path_length_axis_aligned_m", plain.path_length_m);
+  metrics.Set(prefix + ".grid_points", static_cast<double>(plan.path.survey_waypoints.size()));
+  metrics.Set(prefix + ".regions_planned", static_cast<double>(plan.path.regions.size()));
+  metrics.Set(prefix + ".unreachable_regions", plan.unreachable_regions);
+  metrics.Set("compute." + name + ".plan_s", seconds);
+  writer.RecordTiming("plan." + name, seconds);
 }
 
 /// Map statistics shared by generated and imported floors.
@@ -242,7 +274,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     metrics.Set(prefix + ".aps", static_cast<double>(aps.size()));
     metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
     StoreFloor(writer, spec.name, map, aps);
-    SegmentFloor(writer, metrics, spec.name, map);
+    PlanFloor(writer, metrics, spec.name, SegmentFloor(writer, metrics, spec.name, map));
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);
     writer.RecordTiming("floor." + spec.name, seconds);

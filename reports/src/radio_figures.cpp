@@ -63,14 +63,7 @@ const StoredFloor* FindFloor(const std::vector<StoredFloor>& floors, const std::
 void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink) {
   const fs::path path = run.dir / "studies" / "radio.json";
   if (!fs::exists(path)) return;
-  std::ifstream in(path);
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string(), 0, "", std::string("invalid JSON: ") + e.what());
-  }
-  const RadioStudyResults r = RadioStudiesFromJson(json, path.string());
+  const RadioStudyResults r = RadioStudiesFromJson(ReadJsonFile(path), path.string());
   const std::size_t aps = r.ap_names.size();
 
   // (a) Loss ratio and mean RSSI at the two fixed locations.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <fstream>
 #include <sstream>
 
 #include "auf/core/error.hpp"
@@ -222,6 +223,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
     sink.Add("floor-plan", panels);
   }
   detail::AddInitializationFigures(run, floors, sink);
+  detail::AddPlanFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {
@@ -311,6 +313,16 @@ BuiltReport BuildRunReport(const RunFolder& run) {
 }
 
 namespace detail {
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path.string() + ": cannot open for reading");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), 0, "", std::string("invalid JSON: ") + e.what());
+  }
+}
 
 void FigureSink::Add(const std::string& id, const std::vector<Panel>& panels, const std::string& note) {
   if (panels.empty()) return;

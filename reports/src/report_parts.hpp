@@ -1,7 +1,9 @@
 #pragma once
 // Private to reports/: how figure builders hand their panels to the report.
 
+#include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,8 +39,14 @@ class FigureSink {
   std::map<std::string, std::string> blocks_;
 };
 
+/// A JSON file of a run folder. \throws IoError (unreadable), InputError (invalid JSON, naming the file).
+nlohmann::json ReadJsonFile(const std::filesystem::path& path);
+
 /// The initialization figures (map, inflation, free-space image, zones, regions) from floors/.
 void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
+
+/// The survey-plan figures (region axes, survey grid, survey path) from floors/NAME_plan.json.
+void AddPlanFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 
 /// The radio-study figures from studies/radio.json, if the run has it.
 void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "auf/core/error.hpp"
+#include "auf/core/io/coverage_path_json.hpp"
 #include "auf/core/io/map_io.hpp"
 #include "auf/core/io/raster_image_io.hpp"
 #include "support/test_support.hpp"
@@ -156,6 +157,25 @@ TEST(LabelPng, RoundTripsSixteenBitLabelsWithMapImageOrientation) {
   EXPECT_THROW(ReadRasterImage(dir / "missing.png"), IoError);
   test::WriteText(dir / "bad.png", "garbage");
   EXPECT_TRUE(test::ThrowsInputError([&] { ReadRasterImage(dir / "bad.png"); }, 0, nullptr, {"bad.png"}));
+}
+
+TEST(CoveragePathJson, RoundTripsAndRejectsBrokenDocuments) {
+  CoveragePath path;
+  RegionSurveyPlan region;
+  region.region_id = 4;
+  region.centroid_m = Point2d(1.5, -2.25);
+  region.axis_rad = 0.3;
+  region.length_along_m = 6.4;
+  region.length_across_m = 2.4;
+  region.grid_points_m = {{1, 2}, {1.8, 2}};
+  path.regions = {region};
+  path.waypoints_m = {{0, 0}, {1, 2}, {1.8, 2}};
+  path.survey_waypoints = {1, 2};
+  EXPECT_EQ(CoveragePathFromJson(nlohmann::json::parse(CoveragePathToJson(path).dump()), "plan.json"), path);
+  nlohmann::json broken = CoveragePathToJson(path);
+  broken["survey_waypoints"] = {1, 9};
+  EXPECT_TRUE(test::ThrowsInputError([&] { CoveragePathFromJson(broken, "plan.json"); }, 0, "survey_waypoints", {"plan.json"}));
+  EXPECT_TRUE(test::ThrowsInputError([&] { CoveragePathFromJson(nlohmann::json::object(), "plan.json"); }, 0, nullptr, {"plan.json"}));
 }
 
 }  // namespace

@@ -417,8 +417,17 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
                             "A_regions_final.png"}) {
     EXPECT_TRUE(fs::exists(dir / "gen" / "floors" / layer)) << layer;
   }
+  // The survey plan of each floor (issue 6, planning): coverage, fewer turns than axis-aligned lanes.
+  for (const char* floor : {"A", "B"}) {
+    const std::string prefix = std::string("plan.") + floor;
+    EXPECT_GT(run.metrics.Get(prefix + ".coverage_pct").value_or(0), 98.0) << floor;
+    EXPECT_LT(run.metrics.Get(prefix + ".turns").value_or(1e9), run.metrics.Get(prefix + ".turns_axis_aligned").value_or(0)) << floor;
+    EXPECT_GT(run.metrics.Get(prefix + ".path_length_m").value_or(0), 100.0) << floor;
+    EXPECT_EQ(run.metrics.Get(prefix + ".unreachable_regions").value_or(-1), 0.0) << floor;
+  }
   for (const char* figure : {"map-raw-A.png", "map-inflated-A.png", "free-space-A.png", "regions-grouped-A.png",
-                             "regions-ripples-A.png", "regions-final-B.png"}) {
+                             "regions-ripples-A.png", "regions-final-B.png", "region-axes-A.png", "survey-grid-A.png",
+                             "survey-grid-detail-B.png", "survey-path-A.png", "survey-path-detail-B.png"}) {
     EXPECT_TRUE(fs::exists(dir / "gen" / "figures" / figure)) << figure;
   }
   // The floor's map_server map, segmented from the command line; the map's own PGM is a valid

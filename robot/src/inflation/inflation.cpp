@@ -1,5 +1,6 @@
 #include "auf/robot/inflation/inflation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -16,6 +17,16 @@ void InflationParams::Validate() const {
   require(robot_radius_m >= 0 && robot_radius_m <= 2, "robot_radius_m", robot_radius_m, "must be in [0, 2]");
   require(safety_margin_m >= 0 && safety_margin_m <= 1, "safety_margin_m", safety_margin_m, "must be in [0, 1]");
   require(min_free_area_m2 >= 0, "min_free_area_m2", min_free_area_m2, "must be >= 0");
+}
+
+bool InflatedMap::SegmentIsFree(const Point2d& a, const Point2d& b) const {
+  const double length = DistanceM(a, b);
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / (0.5 * geometry.resolution_m))));
+  for (int k = 0; k <= steps; ++k) {
+    const auto cell = geometry.CellAt(a + (b - a) * (static_cast<double>(k) / steps));
+    if (!cell || !free[geometry.Offset(*cell)]) return false;
+  }
+  return true;
 }
 
 InflatedMap InflateMap(const OccupancyGrid& map, const InflationParams& params, std::optional<Point2d> start_m) {

@@ -27,6 +27,9 @@ struct InflatedMap {
   std::vector<float> clearance_m;   ///< Distance to the nearest obstacle or unknown cell, metres.
   std::size_t removed_islands = 0;  ///< Free components dropped as unreachable.
   bool IsFree(CellIndex c) const { return geometry.Contains(c) && free[geometry.Offset(c)] != 0; }
+  /// Whether the robot's centre can move straight from a to b (every cell the segment crosses,
+  /// sampled at half a cell, is free).
+  bool SegmentIsFree(const Point2d& a, const Point2d& b) const;
 };
 
 /// Inflates a map. The reachable part is the free component containing `start_m` if given,
