@@ -150,6 +150,15 @@ int main(int argc, char** argv) {
   segment->add_option("--overlay", segment_overlay, "Coloured overlay PNG to write");
   segment->add_option("--gt", segment_gt, "Ground truth (ipa gray rooms or ROSE2 colours): print the evaluation");
 
+  // auf plan
+  auto* plan = app.add_subcommand("plan", "Segment and plan the survey of your own map (regions, 0.8 m grids, path)");
+  auf::gui::PlanRequest plan_request;
+  std::string plan_map, plan_out;
+  plan->add_option("map", plan_map, "Map: map_server YAML, or PNG/PGM (free if gray >= 250)")->required();
+  plan->add_option("--resolution", plan_request.resolution_m, "Metres per pixel of an image without YAML")
+      ->capture_default_str();
+  plan->add_option("--out", plan_out, "Folder for plan.json, metrics.json, regions.png, plan_overlay.png")->required();
+
   // auf segment-eval
   auto* segment_eval = app.add_subcommand("segment-eval", "Segment a folder of maps with ground truth and print the scores");
   std::string eval_dir, eval_csv;
@@ -225,6 +234,10 @@ int main(int argc, char** argv) {
       segment_request.overlay = segment_overlay;
       segment_request.ground_truth = segment_gt;
       auf::gui::RunSegment(segment_request, std::cout);
+    } else if (*plan) {
+      plan_request.map = plan_map;
+      plan_request.out = plan_out;
+      auf::gui::RunPlan(plan_request, std::cout);
     } else if (*segment_eval) {
       std::optional<std::filesystem::path> csv;
       if (!eval_csv.empty()) csv = eval_csv;

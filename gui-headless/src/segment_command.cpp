@@ -10,7 +10,10 @@
 #include "auf/core/error.hpp"
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/io/map_io.hpp"
+#include "auf/core/io/coverage_path_json.hpp"
 #include "auf/core/io/raster_image_io.hpp"
+#include "auf/robot/coverage/coverage_planner.hpp"
+#include "auf/robot/inflation/inflation.hpp"
 #include "auf/render/image.hpp"
 #include "auf/render/map_view.hpp"
 
@@ -77,6 +80,60 @@ void RunSegment(const SegmentRequest& request, std::ostream& out) {
         << Fixed(100 * s.precision_pooled, 1) << " %), MCC " << Fixed(s.mcc, 3) << ", " << s.segments
         << " segments for " << s.gt_rooms << " rooms\n";
   }
+}
+
+void RunPlan(const PlanRequest& request, std::ostream& out) {
+  const OccupancyGrid map = ReadSegmentationMap(request.map, request.resolution_m);
+  const auto start = std::chrono::steady_clock::now();
+  const robot::InflationParams inflation_params;
+  const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
+  OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
+  for (std::size_t i = 0; i < inflated.free.size(); ++i) {
+    if (inflated.free[i]) reachable.cells()[i] = OccupancyGrid::kFree;
+  }
+  const robot::SegmentationResult segmentation = robot::SegmentMap(reachable);
+  const auto planned = std::chrono::steady_clock::now();
+  const robot::CoveragePlannerParams params;
+  const robot::CoveragePlan plan = robot::PlanCoverage(segmentation.regions, inflated, params);
+  robot::CoveragePlannerParams axis_aligned = params;
+  axis_aligned.grid.axis = robot::AxisMethod::kAxisAligned;
+  const robot::CoveragePlan plain = robot::PlanCoverage(segmentation.regions, inflated, axis_aligned);
+  const double segment_s = std::chrono::duration<double>(planned - start).count();
+  const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - planned).count();
+  nlohmann::json metrics = {{"regions", segmentation.region_count},
+                            {"grid_points", plan.path.survey_waypoints.size()},
+                            {"coverage_pct", plan.coverage_pct},
+                            {"path_length_m", plan.path_length_m},
+                            {"turns", plan.turns},
+                            {"turns_axis_aligned", plain.turns},
+                            {"path_length_axis_aligned_m", plain.path_length_m},
+                            {"unreachable_regions", plan.unreachable_regions},
+                            {"robot_radius_m", inflation_params.robot_radius_m + inflation_params.safety_margin_m},
+                            {"compute.segmentation_s", segment_s}};
+  render::MapViewSpec spec;
+  spec.title = request.map.filename().string() + ": " + std::to_string(segmentation.region_count) + " regions, " +
+               std::to_string(plan.path.survey_waypoints.size()) + " survey points";
+  spec.map = &map;
+  spec.width_px = std::clamp(map.width_cells() + 140, 600, 1600);
+  spec.regions = render::MapRegions{&segmentation.regions, 0.45, true};
+  render::MapPath path;
+  path.label = "survey path";
+  path.points_m = plan.path.waypoints_m;
+  path.width_px = 1.0;
+  path.arrow_every_m = 0;
+  spec.paths.push_back(path);
+  StagedDirectory staged(request.out);
+  WriteLabelPng(segmentation.regions, staged.path() / "regions.png");
+  WriteFileAtomically(staged.path() / "plan.json", CoveragePathToJson(plan.path).dump(1) + "\n");
+  WriteFileAtomically(staged.path() / "plan_overlay.png", render::EncodePng(render::RenderMapView(spec)));
+  metrics["compute.plan_s"] = plan_s;
+  WriteFileAtomically(staged.path() / "metrics.json", metrics.dump(2) + "\n");
+  staged.Commit();
+  out << request.map.filename().string() << ": " << segmentation.region_count << " regions, "
+      << plan.path.survey_waypoints.size() << " survey points, path " << Fixed(plan.path_length_m, 1) << " m, coverage "
+      << Fixed(plan.coverage_pct, 2) << " %, " << plan.turns << " turns (axis-aligned lanes: " << plain.turns << "), "
+      << "planned in " << Fixed(plan_s, 2) << " s\n"
+      << "plan:    " << fs::absolute(request.out).string() << "\n";
 }
 
 std::vector<MapPair> FindMapPairs(const fs::path& dir) {

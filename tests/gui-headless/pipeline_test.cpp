@@ -450,6 +450,13 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
     }
   }
   EXPECT_GT(render::DecodePng(ReadText(dir / "overlay.png"), "overlay").width_px, 500);
+  // auf plan on the same map: a complete folder with the plan and its metrics.
+  const CommandResult planned = RunAuf("plan " + yaml.string() + " --out " + (dir / "plan").string(), dir.path());
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  const nlohmann::json plan_metrics = nlohmann::json::parse(ReadText(dir / "plan" / "metrics.json"));
+  EXPECT_GT(plan_metrics.at("coverage_pct").get<double>(), 98.0);
+  EXPECT_GT(plan_metrics.at("grid_points").get<int>(), 100);
+  for (const char* file : {"plan.json", "regions.png", "plan_overlay.png"}) EXPECT_TRUE(fs::exists(dir / "plan" / file)) << file;
   // Bad input: one line naming the file.
   WriteText(dir / "broken.png", "not a png");
   const CommandResult broken = RunAuf("segment " + (dir / "broken.png").string() + " --labels " + (dir / "x.png").string(), dir.path());

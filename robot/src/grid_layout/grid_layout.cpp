@@ -20,6 +20,9 @@ void GridLayoutParams::Validate() const {
   if (!(spacing_m >= 0.1 && spacing_m <= 10)) {
     throw ConfigError("GridLayoutParams.spacing_m = " + std::to_string(spacing_m) + ": must be in [0.1, 10]");
   }
+  if (!(isotropy_ratio >= 1 && isotropy_ratio <= 100)) {
+    throw ConfigError("GridLayoutParams.isotropy_ratio = " + std::to_string(isotropy_ratio) + ": must be in [1, 100]");
+  }
   if (!(snap_radius_m >= 0 && snap_radius_m <= spacing_m)) {
     throw ConfigError("GridLayoutParams.snap_radius_m = " + std::to_string(snap_radius_m) + ": must be in [0, spacing_m]");
   }
@@ -66,6 +69,11 @@ RegionSurveyPlan LayOutCells(const RegionLabels& regions, std::int32_t id, const
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
       const Eigen::Vector2d major = solver.eigenvectors().col(1);  // largest eigenvalue last
       plan.axis_rad = std::atan2(major.y(), major.x());
+      // A nearly square region has no stable principal axis (a door bulge can turn it by tens of
+      // degrees): its walls, through the minimum-area rectangle, decide instead.
+      if (solver.eigenvalues()(1) < params.isotropy_ratio * solver.eigenvalues()(0)) {
+        plan.axis_rad = MinimumRectangleAxis(cells, g.resolution_m);
+      }
       break;
     }
     case AxisMethod::kMinimumAreaRectangle: plan.axis_rad = MinimumRectangleAxis(cells, g.resolution_m); break;

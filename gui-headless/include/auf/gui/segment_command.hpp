@@ -32,6 +32,16 @@ struct SegmentRequest {
 /// Runs one segmentation; prints a summary (and scores with GT) to `out`.
 void RunSegment(const SegmentRequest& request, std::ostream& out);
 
+struct PlanRequest {
+  std::filesystem::path map;
+  double resolution_m = 0.05;   ///< For images without YAML.
+  std::filesystem::path out;    ///< Folder: plan.json, metrics.json, regions.png, plan_overlay.png.
+};
+
+/// `auf plan`: a user's map inflated by the robot's size, segmented and planned (paper Fig. 2);
+/// the folder is written atomically (staged, then renamed). Prints a summary to `out`.
+void RunPlan(const PlanRequest& request, std::ostream& out);
+
 /// One evaluated map of a set.
 struct EvaluatedMap {
   std::string set;   ///< "ipa", "ipa-furnished", "rose2" or the folder name.

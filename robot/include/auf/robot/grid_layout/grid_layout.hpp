@@ -20,6 +20,9 @@ enum class AxisMethod { kPca, kMinimumAreaRectangle, kAxisAligned };
 struct GridLayoutParams {
   double spacing_m = 0.8;                 ///< The paper's survey grid.
   AxisMethod axis = AxisMethod::kPca;
+  /// With PCA, regions whose principal variances differ by less than this factor (near squares)
+  /// take the minimum-area rectangle's axis.
+  double isotropy_ratio = 1.5;
   /// A lattice point in an obstacle or the inflated margin moves to the nearest free cell of its
   /// region within this distance (so narrow spots keep a point), else it is dropped.
   double snap_radius_m = 0.4;
