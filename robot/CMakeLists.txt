@@ -6,6 +6,7 @@ add_library(auf_robot
   src/inflation/inflation.cpp
   src/map_discovery/discovery.cpp
   src/map_discovery/laser.cpp
+  src/motion/motion.cpp
   src/radio/radio_world.cpp
   src/radio/scanner.cpp
   src/radio/studies.cpp

@@ -22,6 +22,7 @@
 #include "auf/core/io/coverage_path_json.hpp"
 #include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/inflation/inflation.hpp"
+#include "auf/robot/motion/motion.hpp"
 #include "auf/robot/radio/studies.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
 #include "auf/robot/world/ap_placement.hpp"
@@ -116,7 +117,7 @@ FloorInitialization SegmentFloor(RunWriter& writer, Metrics& metrics, const std:
 
 /// The survey plan of a segmented floor (paper Fig. 2 g-h): floors/NAME_plan.json and the plan.*
 /// metrics, with the turns an axis-aligned boustrophedon over the same regions would make.
-void PlanFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const FloorInitialization& floor) {
+CoveragePath PlanFloor(RunWriter& writer, Metrics& metrics, const std::string& name, const FloorInitialization& floor) {
   Stopwatch watch;
   const robot::CoveragePlannerParams params;
   const robot::CoveragePlan plan = robot::PlanCoverage(floor.regions, floor.inflated, params);
@@ -136,6 +137,33 @@ void PlanFloor(RunWriter& writer, Metrics& metrics, const std::string& name, con
   metrics.Set(prefix + ".unreachable_regions", plan.unreachable_regions);
   metrics.Set("compute." + name + ".plan_s", seconds);
   writer.RecordTiming("plan." + name, seconds);
+  return plan.path;
+}
+
+/// Survey time and energy of a plan driven by AuF (without sojourn) and by the baseline (10 s
+/// sojourn at every grid point): paper Tables 1-2, from the motion and energy models.
+void SurveyTimeEnergy(Metrics& metrics, const std::string& name, const CoveragePath& path) {
+  const robot::MotionParams motion;
+  const robot::EnergyParams energy;
+  double time_s[2] = {0, 0}, total_wh[2] = {0, 0};
+  const std::pair<SurveyMethod, const char*> methods[2] = {{SurveyMethod::kWithoutSojourn, "auf"},
+                                                           {SurveyMethod::kWithSojourn, "baseline"}};
+  for (int k = 0; k < 2; ++k) {
+    const robot::Trajectory trajectory = robot::BuildSurveyTrajectory(path, methods[k].first, motion);
+    const EnergyBreakdown wh = robot::IntegrateEnergy(trajectory, energy);
+    const std::string prefix = "survey." + name + "." + methods[k].second;
+    time_s[k] = trajectory.duration_s();
+    total_wh[k] = wh.total_wh();
+    metrics.Set(prefix + ".time_min", time_s[k] / 60.0);
+    metrics.Set(prefix + ".moving_min", trajectory.moving_s() / 60.0);
+    metrics.Set(prefix + ".distance_m", trajectory.distance_m());
+    metrics.Set(prefix + ".energy_wh.robot", wh.robot_wh);
+    metrics.Set(prefix + ".energy_wh.laser", wh.laser_wh);
+    metrics.Set(prefix + ".energy_wh.laptop", wh.laptop_wh);
+    metrics.Set(prefix + ".energy_wh.total", wh.total_wh());
+  }
+  metrics.Set("survey." + name + ".time_reduction_pct", 100.0 * (1.0 - time_s[0] / time_s[1]));
+  metrics.Set("survey." + name + ".energy_reduction_pct", 100.0 * (1.0 - total_wh[0] / total_wh[1]));
 }
 
 /// Map statistics shared by generated and imported floors.
@@ -274,7 +302,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     metrics.Set(prefix + ".aps", static_cast<double>(aps.size()));
     metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
     StoreFloor(writer, spec.name, map, aps);
-    PlanFloor(writer, metrics, spec.name, SegmentFloor(writer, metrics, spec.name, map));
+    SurveyTimeEnergy(metrics, spec.name, PlanFloor(writer, metrics, spec.name, SegmentFloor(writer, metrics, spec.name, map)));
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);
     writer.RecordTiming("floor." + spec.name, seconds);

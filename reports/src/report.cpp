@@ -227,6 +227,40 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   detail::AddRadioStudyFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {
+    // Paper Tables 1-2: survey time and energy per component, AuF vs baseline, per floor, from
+    // the survey.* metrics.
+    Table table;
+    table.header = {"floor", "method", "time [min]", "robot [Wh]", "laser [Wh]", "laptop [Wh]", "total [Wh]"};
+    table.numeric = {false, false, true, true, true, true, true};
+    for (const StoredFloor& floor : floors) {
+      const std::string base = "survey." + floor.name + ".";
+      if (!run.metrics.Get(base + "auf.time_min")) continue;
+      for (const auto& [key, label] : {std::pair<std::string, std::string>{"auf", "AuF (without sojourn)"},
+                                       {"baseline", "baseline (10 s sojourn)"}}) {
+        auto value = [&](const std::string& field, int decimals) {
+          const auto v = run.metrics.Get(base + key + "." + field);
+          return v ? FormatNumber(*v, decimals) : std::string("\u2013");
+        };
+        table.rows.push_back({floor.name, label, value("time_min", 1), value("energy_wh.robot", 1), value("energy_wh.laser", 1),
+                              value("energy_wh.laptop", 1), value("energy_wh.total", 1)});
+      }
+      auto cut = [&](const std::string& field) {
+        const auto a = run.metrics.Get(base + "auf." + field), b = run.metrics.Get(base + "baseline." + field);
+        return a && b && *b > 0 ? FormatNumber(100.0 * (1.0 - *a / *b), 1) + " %" : std::string("\u2013");
+      };
+      table.rows.push_back({floor.name, "reduction by AuF", cut("time_min"), cut("energy_wh.robot"), cut("energy_wh.laser"),
+                            cut("energy_wh.laptop"), cut("energy_wh.total")});
+    }
+    if (!table.rows.empty()) {
+      blocks["table-time-energy"] = TableElement(
+          "table-time-energy",
+          "Survey time and energy per component, AuF vs baseline (paper Tables 1-2), from the motion and energy models "
+          "over the planned paths: AuF drives lanes at one WiFi scan per grid point and connections at 0.5 m/s; the "
+          "baseline stops 10 s at every grid point.",
+          table);
+    }
+  }
+  {
     // Stage timings from the manifest: an HTML table (not an image), so that figure files stay
     // pixel-identical between runs while measured times differ.
     Table table;

@@ -424,6 +424,17 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
     EXPECT_LT(run.metrics.Get(prefix + ".turns").value_or(1e9), run.metrics.Get(prefix + ".turns_axis_aligned").value_or(0)) << floor;
     EXPECT_GT(run.metrics.Get(prefix + ".path_length_m").value_or(0), 100.0) << floor;
     EXPECT_EQ(run.metrics.Get(prefix + ".unreachable_regions").value_or(-1), 0.0) << floor;
+    // Survey time and energy from the motion and energy models (issue 6): AuF well below the baseline.
+    const std::string survey = std::string("survey.") + floor;
+    const double time_cut = run.metrics.Get(survey + ".time_reduction_pct").value_or(0);
+    const double energy_cut = run.metrics.Get(survey + ".energy_reduction_pct").value_or(0);
+    EXPECT_GT(time_cut, 50.0) << floor;
+    EXPECT_LT(time_cut, 80.0) << floor;
+    EXPECT_GT(energy_cut, 45.0) << floor;
+    EXPECT_LT(energy_cut, time_cut) << floor << ": driving costs AuF more power per second than standing";
+    for (const char* component : {"robot", "laser", "laptop", "total"}) {
+      EXPECT_GT(run.metrics.Get(survey + ".auf.energy_wh." + component).value_or(0), 0.0) << component;
+    }
   }
   for (const char* figure : {"map-raw-A.png", "map-inflated-A.png", "free-space-A.png", "regions-grouped-A.png",
                              "regions-ripples-A.png", "regions-final-B.png", "region-axes-A.png", "survey-grid-A.png",
