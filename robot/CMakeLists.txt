@@ -7,6 +7,7 @@ add_library(auf_robot
   src/map_discovery/discovery.cpp
   src/map_discovery/laser.cpp
   src/motion/motion.cpp
+  src/motion/survey_execution.cpp
   src/radio/radio_world.cpp
   src/radio/scanner.cpp
   src/radio/studies.cpp

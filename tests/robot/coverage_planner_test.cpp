@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include "auf/core/error.hpp"
+#include "auf/core/io/map_io.hpp"
+#include "auf/robot/segmentation/maoris.hpp"
+#include "support/test_support.hpp"
 #include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/grid_layout/grid_layout.hpp"
 #include "auf/robot/inflation/inflation.hpp"
@@ -140,6 +143,43 @@ TEST(CoveragePlanner, CountsTurnsAndCoverage) {
   const Scene scene = RotatedRoom(0.0, 7.0, 1.4);  // 6.4 x 0.8 m of free space
   EXPECT_GT(CoveragePercent({{1.8, 5.0}, {8.2, 5.0}}, scene.free, 0.4), 99.0);
   EXPECT_LT(CoveragePercent({{1.8, 5.0}, {3.0, 5.0}}, scene.free, 0.4), 30.0);
+}
+
+}  // namespace
+}  // namespace auf::robot
+
+namespace auf::robot {
+namespace {
+
+TEST(CoveragePlanner, CoversEveryBareIpaMap) {
+  AUF_SKIP_WITHOUT_SHARED_DATA(shared);
+  const std::filesystem::path dir = shared / "maps" / "ipa";
+  int maps = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().stem().string();
+    // The bare maps: not the ground truths, not the furnished variants.
+    if (entry.path().extension() != ".png" || name.find("_gt_") != std::string::npos ||
+        name.find("_furnitures") != std::string::npos) {
+      continue;
+    }
+    RosMapMetadata metadata;
+    metadata.image = entry.path();
+    metadata.free_thresh = 5.5 / 255.0;  // gray >= 250 free, as `auf plan` reads images
+    const OccupancyGrid map = ReadMapImage(metadata);
+    const InflatedMap free = InflateMap(map);
+    OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
+    for (std::size_t i = 0; i < free.free.size(); ++i) {
+      if (free.free[i]) reachable.cells()[i] = OccupancyGrid::kFree;
+    }
+    const CoveragePlan plan = PlanCoverage(SegmentMap(reachable).regions, free);
+    EXPECT_GE(plan.coverage_pct, 98.0) << name;
+    EXPECT_EQ(plan.unreachable_regions, 0) << name;
+    for (const auto& region : plan.path.regions) {
+      for (const Point2d& p : region.grid_points_m) ASSERT_TRUE(free.IsFree(*free.geometry.CellAt(p))) << name;
+    }
+    ++maps;
+  }
+  EXPECT_EQ(maps, 14);
 }
 
 }  // namespace
