@@ -78,14 +78,8 @@ FloorInitialization SegmentFloor(RunWriter& writer, Metrics& metrics, const std:
   Stopwatch watch;
   const robot::InflationParams inflation_params;
   const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
-  OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
-  std::size_t reachable_cells = 0;
-  for (std::size_t i = 0; i < inflated.free.size(); ++i) {
-    if (inflated.free[i]) {
-      reachable.cells()[i] = OccupancyGrid::kFree;
-      ++reachable_cells;
-    }
-  }
+  const OccupancyGrid reachable = robot::ReachableMap(map, inflated);
+  const std::size_t reachable_cells = reachable.Count(OccupancyGrid::kFree);
   const robot::SegmentationParams params;
   const robot::SegmentationResult result = robot::SegmentMap(reachable, params);
   const fs::path dir = writer.staging_dir() / "floors";

@@ -87,11 +87,7 @@ void RunPlan(const PlanRequest& request, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   const robot::InflationParams inflation_params;
   const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
-  OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
-  for (std::size_t i = 0; i < inflated.free.size(); ++i) {
-    if (inflated.free[i]) reachable.cells()[i] = OccupancyGrid::kFree;
-  }
-  const robot::SegmentationResult segmentation = robot::SegmentMap(reachable);
+  const robot::SegmentationResult segmentation = robot::SegmentMap(robot::ReachableMap(map, inflated));
   const auto planned = std::chrono::steady_clock::now();
   const robot::CoveragePlannerParams params;
   const robot::CoveragePlan plan = robot::PlanCoverage(segmentation.regions, inflated, params);

@@ -167,11 +167,7 @@ TEST(CoveragePlanner, CoversEveryBareIpaMap) {
     metadata.free_thresh = 5.5 / 255.0;  // gray >= 250 free, as `auf plan` reads images
     const OccupancyGrid map = ReadMapImage(metadata);
     const InflatedMap free = InflateMap(map);
-    OccupancyGrid reachable(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
-    for (std::size_t i = 0; i < free.free.size(); ++i) {
-      if (free.free[i]) reachable.cells()[i] = OccupancyGrid::kFree;
-    }
-    const CoveragePlan plan = PlanCoverage(SegmentMap(reachable).regions, free);
+    const CoveragePlan plan = PlanCoverage(SegmentMap(ReachableMap(map, free)).regions, free);
     EXPECT_GE(plan.coverage_pct, 98.0) << name;
     EXPECT_EQ(plan.unreachable_regions, 0) << name;
     for (const auto& region : plan.path.regions) {

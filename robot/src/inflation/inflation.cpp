@@ -29,6 +29,15 @@ bool InflatedMap::SegmentIsFree(const Point2d& a, const Point2d& b) const {
   return true;
 }
 
+OccupancyGrid ReachableMap(const OccupancyGrid& map, const InflatedMap& inflated) {
+  AUF_CHECK(inflated.free.size() == map.cells().size()) << "map and inflated map differ in size";
+  OccupancyGrid out(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kOccupied);
+  for (std::size_t i = 0; i < inflated.free.size(); ++i) {
+    if (inflated.free[i]) out.cells()[i] = OccupancyGrid::kFree;
+  }
+  return out;
+}
+
 InflatedMap InflateMap(const OccupancyGrid& map, const InflationParams& params, std::optional<Point2d> start_m) {
   params.Validate();
   AUF_CHECK(!map.empty()) << "empty map";

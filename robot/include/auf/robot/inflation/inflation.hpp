@@ -32,6 +32,10 @@ struct InflatedMap {
   bool SegmentIsFree(const Point2d& a, const Point2d& b) const;
 };
 
+/// The robot's free space as a map of `map`'s geometry: free where the robot's centre may be,
+/// occupied elsewhere (what AuF segments and plans on).
+OccupancyGrid ReachableMap(const OccupancyGrid& map, const InflatedMap& inflated);
+
 /// Inflates a map. The reachable part is the free component containing `start_m` if given,
 /// otherwise the largest one. \throws ConfigError on bad params; EmptyCoverage if nothing is free.
 InflatedMap InflateMap(const OccupancyGrid& map, const InflationParams& params = {},
