@@ -9,6 +9,7 @@
 #include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/grid_layout/grid_layout.hpp"
 #include "auf/robot/inflation/inflation.hpp"
+#include "auf/robot/motion/motion.hpp"
 
 namespace auf::robot {
 namespace {
@@ -176,6 +177,29 @@ TEST(CoveragePlanner, CoversEveryBareIpaMap) {
     ++maps;
   }
   EXPECT_EQ(maps, 14);
+}
+
+}  // namespace
+}  // namespace auf::robot
+
+namespace auf::robot {
+namespace {
+
+TEST(CoveragePlanner, ResurveyVisitsReachablePointsAroundWallsAndSojournsThere) {
+  const Scene scene = TwoRoomsAndARing();
+  // Points in both rooms (the straight line between them crosses walls), one inside the pillar.
+  const std::vector<Point2d> points = {{17.0, 8.5}, {2.0, 2.0}, {16.5, 5.0}, {5.0, 8.0}, {18.0, 2.0}};
+  const ResurveyPath resurvey = PlanResurveyPath(points, scene.free, Point2d(3.0, 5.0));
+  EXPECT_EQ(resurvey.unreachable_points, 1);  // the pillar
+  ASSERT_EQ(resurvey.visited.size(), 4u);
+  // Nearest first from the start in room A: both room-A points before room B's.
+  EXPECT_LT(points[resurvey.visited[0]].x(), 6.5);
+  EXPECT_LT(points[resurvey.visited[1]].x(), 6.5);
+  for (std::size_t k = 1; k < resurvey.path.waypoints_m.size(); ++k) {
+    ASSERT_TRUE(scene.free.SegmentIsFree(resurvey.path.waypoints_m[k - 1], resurvey.path.waypoints_m[k])) << k;
+  }
+  const Trajectory trajectory = BuildStopAndGoTrajectory(resurvey.path.waypoints_m, resurvey.path.survey_waypoints, 0.0, MotionParams{});
+  EXPECT_EQ(trajectory.SojournStarts().size(), 4u);
 }
 
 }  // namespace

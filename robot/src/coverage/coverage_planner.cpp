@@ -246,6 +246,43 @@ std::vector<Visit> OrderRegions(const std::vector<RegionSurveyPlan>& plans, cons
 
 }  // namespace
 
+ResurveyPath PlanResurveyPath(const std::vector<Point2d>& points, const InflatedMap& free, const Point2d& start_m,
+                              const CoveragePlannerParams& params) {
+  params.Validate();
+  // Each point is a one-point "region": the region tour orders them.
+  std::vector<RegionSurveyPlan> singles;
+  std::vector<std::size_t> original;
+  ResurveyPath out;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto cell = free.geometry.CellAt(points[k]);
+    if (!cell || !free.free[free.geometry.Offset(*cell)]) {
+      ++out.unreachable_points;
+      continue;
+    }
+    RegionSurveyPlan single;
+    single.region_id = static_cast<std::int32_t>(k);
+    single.centroid_m = points[k];
+    single.grid_points_m = {points[k]};
+    singles.push_back(single);
+    original.push_back(k);
+  }
+  const PathFinder finder(free, params.planning_cell_m);
+  out.path.waypoints_m.push_back(start_m);
+  for (const Visit& visit : OrderRegions(singles, start_m)) {
+    const Point2d& point = singles[visit.region].grid_points_m.front();
+    const auto link = finder.Between(out.path.waypoints_m.back(), point);
+    if (!link) {
+      ++out.unreachable_points;
+      continue;
+    }
+    out.path.waypoints_m.insert(out.path.waypoints_m.end(), link->begin(), link->end());
+    out.path.survey_waypoints.push_back(out.path.waypoints_m.size());
+    out.path.waypoints_m.push_back(point);
+    out.visited.push_back(original[visit.region]);
+  }
+  return out;
+}
+
 CoveragePlan PlanCoverage(const RegionLabels& regions, const InflatedMap& free, const CoveragePlannerParams& params,
                           std::optional<Point2d> start_m) {
   params.Validate();

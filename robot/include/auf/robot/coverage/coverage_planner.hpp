@@ -35,6 +35,17 @@ struct CoveragePlan {
 CoveragePlan PlanCoverage(const RegionLabels& regions, const InflatedMap& free, const CoveragePlannerParams& params = {},
                           std::optional<Point2d> start_m = std::nullopt);
 
+/// The path of a resurvey (abnormal-signal recovery: the robot re-visits listed points and
+/// sojourns there): the points ordered by nearest neighbour and 2-opt from `start_m`, joined by
+/// A* on the inflated map. Points the robot cannot reach are left out and counted.
+struct ResurveyPath {
+  CoveragePath path;          ///< survey_waypoints index the points' waypoints.
+  std::vector<std::size_t> visited;  ///< Indices into `points` in visiting order.
+  int unreachable_points = 0;
+};
+ResurveyPath PlanResurveyPath(const std::vector<Point2d>& points, const InflatedMap& free, const Point2d& start_m,
+                              const CoveragePlannerParams& params = {});
+
 /// Direction changes of more than `threshold_rad` along a polyline (zero-length steps ignored).
 int CountTurns(const std::vector<Point2d>& polyline, double threshold_rad);
 

@@ -9,7 +9,8 @@
 ///    one WiFi scan (every `scan_period_s`) falls at each grid point, so the database gets one
 ///    fingerprint per grid point as the baseline's does; connections run at cruise speed;
 ///  - with sojourn (baseline): it stops at every grid point for `sojourn_s`;
-///  - resurvey: it drives to a list of points and sojourns at each.
+///  - resurvey: it drives to a list of points and sojourns at each (PlanResurveyPath orders the
+///    points and joins them by A*; BuildStopAndGoTrajectory drives that path).
 /// Heading changes above `stop_to_turn_rad` are made standing (the P3-DX turns in place);
 /// smaller ones are taken on the move.
 
