@@ -37,6 +37,8 @@ void DiscoveryParams::Validate() const {
   require(max_time_s > 0, "max_time_s", max_time_s, "must be > 0");
   require(icp_max_correspondence_m > 0, "icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0");
   require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
+  require(icp_max_shift_m > 0, "icp_max_shift_m", icp_max_shift_m, "must be > 0");
+  require(icp_max_turn_rad > 0, "icp_max_turn_rad", icp_max_turn_rad, "must be > 0");
 }
 
 MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth) {
@@ -426,7 +428,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
           const Point2d corrected(cy * p.x() - sy * p.y() + shift.x(), sy * p.x() + cy * p.y() + shift.y());
           // Mean squared distance of the scan points that found a wall within 0.3 m.
           const double fitness = icp.getFitnessScore(0.09);
-          if ((corrected - p).norm() < 0.5 && std::abs(yaw) < 0.2 && fitness < 0.01) {
+          if ((corrected - p).norm() < params.icp_max_shift_m && std::abs(yaw) < params.icp_max_turn_rad && fitness < 0.01) {
             estimate.position_m = corrected;
             estimate.yaw_rad = WrapAngle(estimate.yaw_rad + yaw);
             ++result.icp_accepted;

@@ -41,6 +41,10 @@ struct DiscoveryParams {
   bool scan_matching = true;            ///< ICP corrections (off: odometry only).
   double icp_max_correspondence_m = 0.5;
   int icp_iterations = 25;
+  /// ICP corrections beyond these are rejected as false matches. (Tighter bounds, 0.15 m and
+  /// 0.06 rad, made the default floors drift more: ICP then cannot catch up with odometry.)
+  double icp_max_shift_m = 0.5;
+  double icp_max_turn_rad = 0.2;
   double icp_target_radius_m = 30.0;    ///< Map points within this of the robot (laser range) are matched.
   void Validate() const;
 };
