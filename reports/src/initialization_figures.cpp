@@ -85,10 +85,16 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
     const RegionLabels g = ReadLabelPng(dir / (name + "_regions_grouped.png"), geometry);
     const RegionLabels r = ReadLabelPng(dir / (name + "_regions_ripples.png"), geometry);
     const RegionLabels f = ReadLabelPng(dir / (name + "_regions_final.png"), geometry);
+    // Zone ids of the grouping stage are folded into 16 bits in the file: the counts come from the
+    // run's metrics where it has them.
+    auto count = [&](const char* key, const RegionLabels& labels) {
+      const auto stored = run.metrics.Get("segmentation." + name + "." + key);
+      return std::to_string(stored ? static_cast<long long>(std::llround(*stored)) : static_cast<long long>(Distinct(labels)));
+    };
     grouped.push_back({name + " zones", "regions-grouped-" + name,
-                       Regions(name + ": " + std::to_string(Distinct(g)) + " zones of equal value", floor.map, g), std::nullopt});
+                       Regions(name + ": " + count("zones_grouped", g) + " zones of equal value", floor.map, g), std::nullopt});
     ripples.push_back({name + " after ripple removal", "regions-ripples-" + name,
-                       Regions(name + ": " + std::to_string(Distinct(r)) + " zones after ripple removal", floor.map, r),
+                       Regions(name + ": " + count("zones_after_ripples", r) + " zones after ripple removal", floor.map, r),
                        std::nullopt});
     final_regions.push_back({name + " regions", "regions-final-" + name,
                              Regions(name + ": " + std::to_string(Distinct(f)) + " regions", floor.map, f), std::nullopt});
