@@ -111,13 +111,7 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
   sink.Add("regions-final", final_regions);
 }
 
-}  // namespace auf::reports::detail
-
-namespace auf::reports::detail {
-
 namespace {
-
-namespace fs = std::filesystem;
 
 // A crop of about 24 x 18 m around the plan's start, where single grid points stay visible.
 std::pair<Point2d, Point2d> DetailView(const CoveragePath& path, const OccupancyGrid& map) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/radio_study_json.hpp"
@@ -203,19 +204,18 @@ void AddRadioStudyFigures(const RunFolder& run, const std::vector<StoredFloor>& 
     spec.y.label = "RSSI [dBm]";
     spec.width_px = 640;
     spec.height_px = 380;
-    Series d0 = BandSeries(SeriesKind::kLine, Band::k2G4, c.distance_m, c.rssi_24);
-    d0.label = "2.4 GHz, day 0";
-    Series d3 = d0;
-    d3.label = "2.4 GHz, " + later;
-    d3.y = c.rssi_24_later;
-    d3.dashed = true;
-    Series e0 = BandSeries(SeriesKind::kLine, Band::k5G, c.distance_m, c.rssi_5);
-    e0.label = "5 GHz, day 0";
-    Series e3 = e0;
-    e3.label = "5 GHz, " + later;
-    e3.y = c.rssi_5_later;
-    e3.dashed = true;
-    spec.series = {d0, d3, e0, e3};
+    // Per band: day 0 solid, the later day dashed in the same colour.
+    for (const auto& [band, name, first, second] :
+         {std::tuple{Band::k2G4, "2.4 GHz", &c.rssi_24, &c.rssi_24_later}, {Band::k5G, "5 GHz", &c.rssi_5, &c.rssi_5_later}}) {
+      Series day0 = BandSeries(SeriesKind::kLine, band, c.distance_m, *first);
+      day0.label = std::string(name) + ", day 0";
+      Series day_later = day0;
+      day_later.label = std::string(name) + ", " + later;
+      day_later.y = *second;
+      day_later.dashed = true;
+      spec.series.push_back(day0);
+      spec.series.push_back(day_later);
+    }
     spec.annotations = {{0.02, 0.96, "shift " + Format("%+.1f", c.day_shift_db_24) + " / " + Format("%+.1f", c.day_shift_db_5) + " dB, residual " + Format("%.2f", c.day_shift_residual_db) + " dB"}};
     sink.Add("day-shift", {FigureSink::Chart("day shift", "day-shift", spec)},
              "Shift = median day-to-day difference per band; residual = 1.4826 MAD of the differences after removing it.");

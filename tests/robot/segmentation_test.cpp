@@ -4,6 +4,7 @@
 #include <set>
 
 #include "auf/core/error.hpp"
+#include "auf/core/io/map_io.hpp"
 #include "auf/core/io/raster_image_io.hpp"
 #include "auf/robot/segmentation/evaluation.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
@@ -193,15 +194,10 @@ TEST(SegmentationEvaluation, RealMapsFromTheSharedSet) {
   const auto dir = shared / "maps" / "ipa";
   if (!std::filesystem::exists(dir / "Freiburg52_scan.png")) GTEST_SKIP() << "ipa maps are absent";
   // Read as `auf segment` does: gray >= 250 free, at 0.05 m per pixel.
-  const RasterImage image = ReadRasterImage(dir / "Freiburg52_scan.png");
-  OccupancyGrid map(image.width_px, image.height_px, 0.05, {}, OccupancyGrid::kUnknown);
-  for (int y = 0; y < image.height_px; ++y) {
-    for (int x = 0; x < image.width_px; ++x) {
-      const std::uint8_t g = image.Gray(x, y);
-      map.at({x, image.height_px - 1 - y}) = g >= 250 ? OccupancyGrid::kFree : g < 89 ? OccupancyGrid::kOccupied : OccupancyGrid::kUnknown;
-    }
-  }
-  const SegmentationResult result = SegmentMap(map);
+  RosMapMetadata metadata;
+  metadata.image = dir / "Freiburg52_scan.png";
+  metadata.free_thresh = 5.5 / 255.0;
+  const SegmentationResult result = SegmentMap(ReadMapImage(metadata));
   const GroundTruth truth = GroundTruthFromImage(ReadRasterImage(dir / "Freiburg52_scan_gt_segmentation.png"), result.regions.geometry);
   const SegmentationScores scores = EvaluateSegmentation(result.regions, truth);
   EXPECT_EQ(truth.room_count, 10);

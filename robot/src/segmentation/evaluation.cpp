@@ -53,13 +53,6 @@ int Compact(cv::Mat& labels, int min_pixels) {
   return static_cast<int>(renumber.size());
 }
 
-// Per-pair overlap counts of two label sets over the cells where `counted` holds.
-struct Overlaps {
-  std::map<std::pair<int, int>, std::int64_t> pair;  // (segment, room) -> cells
-  std::unordered_map<int, std::int64_t> segment, room;
-  std::int64_t total = 0;
-};
-
 }  // namespace
 
 GroundTruth GroundTruthFromGrayImage(const RasterImage& image, const GridGeometry& geometry) {
