@@ -5,6 +5,7 @@
 #include "auf/core/error.hpp"
 #include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
+#include "auf/robot/map_discovery/scan_matcher.hpp"
 
 namespace auf::robot {
 namespace {
@@ -81,6 +82,82 @@ TEST(Odometry, IsExactWithoutNoiseAndDriftsWithIt) {
   const double error = (odometry.position_m - truth.position_m).norm();
   EXPECT_GT(error, 0.05);
   EXPECT_LT(error, 3.0);
+}
+
+// End points of a scan in the robot frame, every third beam.
+std::vector<Point2d> EndPoints(const LaserScan& scan, const LaserParams& laser) {
+  std::vector<Point2d> points;
+  for (std::size_t k = 0; k < scan.ranges_m.size(); k += 3) {
+    if (scan.ranges_m[k] <= 0) continue;
+    const double angle = -laser.fov_rad / 2 + static_cast<double>(k) * laser.AngleStepRad();
+    points.emplace_back(scan.ranges_m[k] * std::cos(angle), scan.ranges_m[k] * std::sin(angle));
+  }
+  return points;
+}
+
+WallMap MapFromScans(const OccupancyGrid& truth, const std::vector<Pose2d>& poses, const LaserParams& laser, Rng& rng) {
+  WallMap walls(truth.origin().position_m, truth.resolution_m() * Point2d(truth.width_cells(), truth.height_cells()));
+  for (const Pose2d& pose : poses) {
+    AddScanToWallMap(walls, SimulateLaserScan(truth, pose, laser, rng).ranges_m, pose, -laser.fov_rad / 2,
+                     laser.AngleStepRad(), 2);
+  }
+  return walls;
+}
+
+TEST(ScanMatcher, RecoversAnOdometryErrorAgainstAMapOfEarlierScans) {
+  const OccupancyGrid truth = Hall();
+  const LaserParams laser;
+  Rng rng(5);
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(2.0, 3.0), 0.0}, Pose2d{Point2d(2.5, 2.0), 1.0}}, laser, rng);
+  ASSERT_GT(walls.segment_count(), 500u);
+  const Pose2d at{Point2d(3.0, 2.5), 0.4};
+  const std::vector<Point2d> points = EndPoints(SimulateLaserScan(truth, at, laser, rng), laser);
+  const ScanMatch match = MatchScan(walls, points, Pose2d{at.position_m + Point2d(0.06, -0.04), at.yaw_rad + 0.02},
+                                    ScanMatchParams{});
+  ASSERT_TRUE(match.accepted);
+  EXPECT_LT((match.pose.position_m - at.position_m).norm(), 0.01);
+  EXPECT_LT(std::abs(WrapAngle(match.pose.yaw_rad - at.yaw_rad)), 0.002);
+  EXPECT_GT(match.inlier_fraction, 0.8);
+  EXPECT_LT(match.rms_m, 0.02);
+}
+
+TEST(ScanMatcher, MatchesAThinWallOnTheFaceItSees) {
+  // The inner wall is 0.1 m thick and mapped from both sides; a scan from the left must match
+  // its left face only, or it is pulled by the thickness.
+  const OccupancyGrid truth = Hall();
+  LaserParams laser;
+  laser.noise_near_m = laser.noise_far_m = 0;
+  laser.dropout_probability = 0;
+  Rng rng(6);
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(8.0, 1.5), M_PI}, Pose2d{Point2d(5.0, 1.5), 0.0}}, laser, rng);
+  const Pose2d at{Point2d(5.4, 1.2), 0.1};
+  const ScanMatch match = MatchScan(walls, EndPoints(SimulateLaserScan(truth, at, laser, rng), laser), at, ScanMatchParams{});
+  ASSERT_TRUE(match.accepted);
+  EXPECT_LT((match.pose.position_m - at.position_m).norm(), 0.003);
+  // The residual of a point on the left face, seen from the left: on the wall.
+  const WallMap::Residual seen = walls.ResidualAt(Point2d(6.0, 1.0), at.position_m);
+  ASSERT_TRUE(seen.valid);
+  EXPECT_NEAR(seen.value_m, 0.0, 0.005);
+}
+
+TEST(ScanMatcher, RejectsCorrectionsBeyondTheGateAndBadParams) {
+  const OccupancyGrid truth = Hall();
+  const LaserParams laser;
+  Rng rng(7);
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(2.0, 3.0), 0.0}}, laser, rng);
+  const Pose2d at{Point2d(2.2, 3.1), 0.1};
+  const Pose2d guess{at.position_m + Point2d(0.08, 0.0), at.yaw_rad};
+  ScanMatchParams tight;
+  tight.max_correction_m = 0.02;
+  const ScanMatch match = MatchScan(walls, EndPoints(SimulateLaserScan(truth, at, laser, rng), laser), guess, tight);
+  EXPECT_FALSE(match.accepted);
+  EXPECT_EQ(match.pose.position_m, guess.position_m);
+  // No map, no match.
+  const WallMap empty(Point2d(0, 0), Point2d(1, 1));
+  EXPECT_FALSE(MatchScan(empty, {Point2d(1, 0)}, guess, ScanMatchParams{}).accepted);
+  ScanMatchParams bad;
+  bad.huber_m = 0;
+  EXPECT_THROW(bad.Validate(), ConfigError);
 }
 
 TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {

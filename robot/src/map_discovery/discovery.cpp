@@ -39,6 +39,9 @@ void DiscoveryParams::Validate() const {
   require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
   require(icp_max_shift_m > 0, "icp_max_shift_m", icp_max_shift_m, "must be > 0");
   require(icp_max_turn_rad > 0, "icp_max_turn_rad", icp_max_turn_rad, "must be > 0");
+  matching.Validate();
+  require(gate_growth_m_per_m >= 0 && gate_growth_rad_per_m >= 0, "gate_growth_m_per_m", gate_growth_m_per_m,
+          "gate growth must be >= 0");
 }
 
 MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth) {
@@ -365,6 +368,8 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   Rng laser_rng = rng.Fork("discovery/laser");
   Rng odometry_rng = rng.Fork("discovery/odometry");
   LogOddsGrid grid(truth, params);
+  WallMap walls(truth.origin().position_m,
+                truth.resolution_m() * Point2d(truth.width_cells(), truth.height_cells()));
   DiscoveryResult result;
   Pose2d true_pose = start, estimate = start, odometry = start;
   Pose2d last_scan_true = start;
@@ -379,10 +384,32 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       pcl::make_shared<pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ>>());
   const double res = truth.resolution_m();
   double pose_error_sum = 0;
+  double unmatched_m = 0;  // travel since the last accepted scan match
 
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
-    if (params.scan_matching && result.scans_mapped > 0) {
+    if (params.matcher == ScanMatcher::kWallSegments && result.scans_mapped > 0) {
+      // The matched end points in the robot frame.
+      ScanMatchParams m = params.matching;
+      std::vector<Point2d> points;
+      const double step = params.laser.AngleStepRad();
+      for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(m.beam_stride)) {
+        const double range = scan.ranges_m[k];
+        if (range <= 0 || range > m.max_range_m) continue;
+        const double angle = -params.laser.fov_rad / 2 + static_cast<double>(k) * step;
+        points.emplace_back(range * std::cos(angle), range * std::sin(angle));
+      }
+      // The gate widens with the travel since the last accepted match (odometry drifts meanwhile).
+      m.max_correction_m += params.gate_growth_m_per_m * unmatched_m;
+      m.max_correction_rad += params.gate_growth_rad_per_m * unmatched_m;
+      const ScanMatch match = MatchScan(walls, points, estimate, m);
+      if (match.accepted) {
+        estimate = match.pose;
+        ++result.matches_accepted;
+        unmatched_m = 0;
+      }
+    }
+    if (params.matcher == ScanMatcher::kPclIcp && result.scans_mapped > 0) {
       // Scan-to-map ICP: the scan placed at the estimate against the wall surfaces mapped within
       // laser range, one surface point per 2 x 2 cells (surface points, not cell centres, so the
       // thinning adds no bias).
@@ -431,12 +458,14 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
           if ((corrected - p).norm() < params.icp_max_shift_m && std::abs(yaw) < params.icp_max_turn_rad && fitness < 0.01) {
             estimate.position_m = corrected;
             estimate.yaw_rad = WrapAngle(estimate.yaw_rad + yaw);
-            ++result.icp_accepted;
+            ++result.matches_accepted;
           }
         }
       }
     }
     grid.Integrate(scan, estimate);
+    AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
+                     params.mapping_beam_stride);
     ++result.scans_mapped;
     result.true_path.push_back({t, true_pose});
     result.estimated_path.push_back({t, estimate});
@@ -462,6 +491,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     estimate = Compose(estimate, Between(odometry, odometry_next));
     odometry = odometry_next;
     result.path_length_m += (next.position_m - true_pose.position_m).norm();
+    unmatched_m += (next.position_m - true_pose.position_m).norm();
     true_pose = next;
     t += dt;
     if ((true_pose.position_m - last_scan_true.position_m).norm() >= params.scan_every_m ||

@@ -2,7 +2,8 @@
 /// \file
 /// Autonomous map discovery (AuF initialization, before inflation and segmentation): the robot
 /// explores an unknown floor by frontier exploration (Yamauchi 1997), builds a log-odds occupancy
-/// grid from its laser scans, and corrects its odometry by scan-to-map ICP (PCL).
+/// grid from its laser scans, and corrects its odometry by scan-to-map matching: point to line
+/// against the mapped wall segments (scan_matcher.hpp), or PCL's ICP for comparison.
 ///
 /// Frontier exploration rather than spanning-tree coverage (Gabriely and Rimon 2001): STC sweeps
 /// every tool-sized cell, which a 30 m laser does not need; frontiers end the exploration as soon
@@ -17,8 +18,16 @@
 #include "auf/core/types/geometry.hpp"
 #include "auf/core/types/occupancy_grid.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
+#include "auf/robot/map_discovery/scan_matcher.hpp"
 
 namespace auf::robot {
+
+/// How scans correct the odometry.
+enum class ScanMatcher {
+  kWallSegments,   ///< Point-to-line Gauss-Newton against the mapped wall segments, with an odometry prior (default).
+  kPclIcp,         ///< PCL point-to-point ICP against wall surface points (drifts on long floors, kept to compare).
+  kNone,           ///< Odometry only.
+};
 
 struct DiscoveryParams {
   LaserParams laser;
@@ -38,7 +47,13 @@ struct DiscoveryParams {
   double min_frontier_m = 0.6;          ///< Frontiers shorter than this are ignored.
   double replan_every_m = 2.0;          ///< Replanning interval while following a path.
   double max_time_s = 4 * 3600.0;       ///< Exploration gives up after this long.
-  bool scan_matching = true;            ///< ICP corrections (off: odometry only).
+  ScanMatcher matcher = ScanMatcher::kWallSegments;
+  ScanMatchParams matching;             ///< For kWallSegments.
+  /// The match gate (ScanMatchParams::max_correction_*) widens by this per metre travelled since
+  /// the last accepted match, as the odometry drifts; without it one rejection leads to the next.
+  double gate_growth_m_per_m = 0.05;
+  double gate_growth_rad_per_m = 0.02;
+  // For kPclIcp:
   double icp_max_correspondence_m = 0.5;
   int icp_iterations = 25;
   /// ICP corrections beyond these are rejected as false matches. (Tighter bounds, 0.15 m and
@@ -67,7 +82,7 @@ struct DiscoveryResult {
   double time_s = 0;
   double path_length_m = 0;
   int scans_mapped = 0;
-  int icp_accepted = 0;
+  int matches_accepted = 0;            ///< Scans whose match corrected the pose.
   bool complete = false;                ///< No reachable frontier left (else: max_time_s hit).
   MapAgreement agreement;
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.

@@ -1,0 +1,100 @@
+#pragma once
+/// \file
+/// Scan-to-map matching, point to line: the scan's end points are moved onto the mapped wall
+/// segments by robust Gauss-Newton, after an optional small correlative search (Olson 2009). A weak prior towards
+/// the odometry guess decides the directions the walls leave free (along a bare corridor), where
+/// point-to-point ICP would stick to wherever its nearest neighbours happen to pull.
+
+#include <vector>
+
+#include "auf/core/types/geometry.hpp"
+
+namespace auf::robot {
+
+struct ScanMatchParams {
+  int beam_stride = 3;                  ///< Every n-th beam is matched.
+  double max_range_m = 30.0;            ///< Longer beams are not matched.
+  double outlier_m = 0.30;              ///< End points farther than this from a mapped wall are ignored (new space).
+  double huber_m = 0.03;                ///< Robust kernel: quadratic inside, linear beyond.
+  double point_sigma_m = 0.03;          ///< End point uncertainty, weighs the points against the prior.
+  /// Odometry guess uncertainty per scan (0.4 m of travel: about 2 cm and 0.01 rad for the
+  /// P3-DX model), position and heading. Looser (0.1 m) lets a corridor's doors pull scans.
+  double prior_sigma_m = 0.03;
+  double prior_sigma_rad = 0.02;
+  /// Correlative search half-width in x and y, and in heading (0: off, the default). The search
+  /// scores without the prior, so along a bare corridor it picks a lattice point by noise, which
+  /// the prior then cannot pull back; odometry between scans stays well inside Gauss-Newton's basin.
+  double search_xy_m = 0.0;
+  double search_xy_step_m = 0.05;
+  double search_yaw_rad = 0.0;
+  double search_yaw_step_rad = 0.0075;
+  int iterations = 15;                  ///< Gauss-Newton iterations at most.
+  double min_inlier_fraction = 0.35;    ///< Fewer matched points: the match is rejected.
+  /// Corrections beyond these are rejected as false matches (a corridor's repeated doors can pull
+  /// a scan by a door pitch); odometry between two scans is never that far off.
+  double max_correction_m = 0.15;
+  double max_correction_rad = 0.05;
+  void Validate() const;                ///< Throws ConfigError naming the field.
+};
+
+/// The mapped walls as short line segments between neighbouring beam end points of the scans
+/// mapped so far, bucketed on a coarse grid. Matching a point against the segment nearest to it is
+/// point-to-line matching (PL-ICP, Censi 2008) against the map rather than the last scan: it
+/// neither snaps a scan's beams onto the beams that mapped a wall (the bias of point-to-point
+/// matching to sparse end points, a fraction of the beam step in heading on every scan) nor
+/// inherits the occupancy grid's half-cell quantisation, which ratchets a map built from its own
+/// matches towards the robot.
+class WallMap {
+ public:
+  /// Covers [origin, origin + size]; each bucket keeps its first `segments_per_bucket` segments
+  /// (the map is anchored by the early, well-localised views).
+  WallMap(const Point2d& origin_m, const Point2d& size_m, double bucket_m = 0.25, int segments_per_bucket = 6);
+
+  /// Adds the segment a-b (map frame), seen from `viewpoint`, to the buckets it crosses that are
+  /// not yet full.
+  void Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint);
+
+  /// How far a point, seen from `viewpoint`, lies from the nearest segment within reach that faces
+  /// the viewpoint (the two faces of a thin wall are a few centimetres apart, and matching a point
+  /// to the face it cannot see pulls the scan by the wall's thickness): the signed distance to its
+  /// line (the segment's normal as the derivative), and the Euclidean distance to the segment.
+  struct Residual {
+    bool valid = false;     ///< False when no segment lies within a bucket of the point.
+    double value_m = 0;
+    Point2d direction;
+    double distance_m = 0;
+  };
+  Residual ResidualAt(const Point2d& p, const Point2d& viewpoint) const;
+  std::size_t segment_count() const { return segments_.size(); }
+  bool empty() const { return segments_.empty(); }
+
+ private:
+  struct Segment {
+    Point2d a, b, normal;  ///< The normal points to the side the segment was seen from.
+  };
+  int w_ = 0, h_ = 0, per_bucket_ = 0;
+  double bucket_m_ = 0;
+  Point2d origin_;
+  std::vector<Segment> segments_;
+  std::vector<int> buckets_;        ///< per_bucket_ slots per bucket, -1 when free.
+};
+
+/// The segments a scan adds to a wall map: between consecutive returns (every `beam_stride`-th
+/// beam) that lie on one surface, i.e. closer than `max_gap_m` plus the beam spacing at their
+/// range and not viewed at a grazing angle.
+void AddScanToWallMap(WallMap& walls, const std::vector<float>& ranges_m, const Pose2d& pose, double first_angle_rad,
+                      double angle_step_rad, int beam_stride, double max_gap_m = 0.1);
+
+struct ScanMatch {
+  Pose2d pose;                   ///< The corrected pose (the guess when rejected).
+  bool accepted = false;
+  double inlier_fraction = 0;    ///< Matched end points within outlier_m of a wall.
+  double rms_m = 0;              ///< RMS distance of the inliers to the wall surfaces.
+  int iterations = 0;
+};
+
+/// Matches end points given in the robot frame (metres) against `walls`, starting from `guess`.
+ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_robot, const Pose2d& guess,
+                    const ScanMatchParams& params);
+
+}  // namespace auf::robot
