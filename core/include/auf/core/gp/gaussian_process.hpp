@@ -1,0 +1,117 @@
+#pragma once
+/// \file
+/// Gaussian-process regression of RSSI over the floor (Rasmussen and Williams, Gaussian Processes
+/// for Machine Learning, 2006, ch. 2 and 5): a squared-exponential kernel
+///   k(x, x') = sigma_f^2 exp(-|x - x'|^2 / (2 l^2)),  plus noise sigma_n^2 on the diagonal,
+/// over a mean function fitted first by least squares (a constant, or a + b log10(distance to the
+/// AP) for a log-distance path loss), with the hyperparameters chosen by maximising the log
+/// marginal likelihood (ML-II) with its analytic gradient, by L-BFGS-B (LBFGSpp) over the log
+/// parameters within bounds, from a few deterministic starting points.
+///
+/// The paper's abnormal-signal test, fingerprint map and Bayes localization all use this model.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "auf/core/types/geometry.hpp"
+
+namespace auf::gp {
+
+/// The kernel's three hyperparameters, in natural units.
+struct Hyperparameters {
+  double signal_sigma_db = 5.0;   ///< sigma_f: how far the signal strays from the mean.
+  double length_scale_m = 3.0;    ///< l: how far apart two readings stop being alike.
+  double noise_sigma_db = 2.0;    ///< sigma_n: reading noise (fading, quantisation).
+};
+
+enum class MeanFunction {
+  kConstant,     ///< The readings' mean.
+  kLogDistance,  ///< a + b log10(max(d, 1 m)), d the distance to FitParams::ap_position_m.
+};
+
+struct FitParams {
+  MeanFunction mean = MeanFunction::kConstant;
+  std::optional<Point2d> ap_position_m;            ///< Required by kLogDistance.
+  /// Hyperparameter bounds (the optimiser works on their logs). The noise floor keeps the kernel
+  /// matrix well conditioned: 0.3 dB is below the 1 dB RSSI quantisation of WiFi chips.
+  double signal_sigma_min_db = 0.5, signal_sigma_max_db = 40.0;
+  double length_scale_min_m = 0.5, length_scale_max_m = 50.0;
+  double noise_sigma_min_db = 0.3, noise_sigma_max_db = 15.0;
+  /// Extra starts beyond the data-driven one (length scale 1/3 and 3 times, noise 1/2 and 2
+  /// times the first start's, in turn); the best likelihood wins.
+  int restarts = 2;
+  int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
+  double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
+  void Validate() const;                            ///< Throws ConfigError naming the field.
+};
+
+/// How a fit ended.
+struct FitSummary {
+  bool optimized = false;          ///< False: the hyperparameters were given.
+  int starts = 0;                  ///< Optimiser runs made.
+  int iterations = 0;              ///< Of the winning run.
+  int evaluations = 0;             ///< Likelihood evaluations over all runs.
+  std::string termination;         ///< "converged", "max iterations", "line search failed: ...".
+  bool at_bound = false;           ///< A hyperparameter of the winner sits on its bound.
+  double log_marginal_likelihood = 0;
+  double jitter = 0;               ///< Added to the diagonal to factorise (0 when none was needed).
+};
+
+/// One prediction: the latent signal's mean and variance, and the variance of a new reading
+/// (latent plus noise).
+struct Prediction {
+  double mean_db = 0;
+  double variance_db2 = 0;
+  double reading_variance_db2 = 0;
+};
+
+class GaussianProcess {
+ public:
+  /// Fits the mean function and optimises the hyperparameters. \throws InputError for fewer than
+  /// two points, sizes that differ, or a non-finite value (naming the index); ConfigError for bad
+  /// params.
+  static GaussianProcess Fit(std::vector<Point2d> x_m, Eigen::VectorXd y_db, const FitParams& params);
+  /// The same with given hyperparameters (no optimisation).
+  static GaussianProcess WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
+                                             const Hyperparameters& hyper, const FitParams& params);
+
+  Prediction Predict(const Point2d& x) const;
+  /// Batch prediction: means and latent variances (and reading variances when asked).
+  void Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,
+               Eigen::VectorXd* reading_variance_db2 = nullptr) const;
+
+  double MeanAt(const Point2d& x) const;          ///< The mean function alone.
+  const Hyperparameters& hyperparameters() const { return hyper_; }
+  const FitSummary& summary() const { return summary_; }
+  const std::vector<Point2d>& inputs() const { return x_; }
+  const Eigen::VectorXd& targets() const { return y_; }
+  std::size_t size() const { return x_.size(); }
+
+ private:
+  GaussianProcess() = default;
+  void Factorise();
+
+  std::vector<Point2d> x_;
+  Eigen::VectorXd y_;          ///< Readings.
+  Eigen::VectorXd residual_;   ///< Readings minus the mean function.
+  MeanFunction mean_kind_ = MeanFunction::kConstant;
+  Point2d ap_position_m_ = Point2d::Zero();
+  Eigen::Vector2d mean_coefficients_ = Eigen::Vector2d::Zero();
+  Hyperparameters hyper_;
+  FitSummary summary_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd alpha_;      ///< K^-1 residual.
+};
+
+/// The log marginal likelihood of zero-mean `residual_db` at `x_m` under log hyperparameters
+/// (log sigma_f, log l, log sigma_n), and its gradient with respect to them when `gradient` is
+/// non-null. Returns -infinity when the kernel matrix cannot be factorised. Exposed for the
+/// gradient check.
+double LogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db,
+                             const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient);
+
+}  // namespace auf::gp

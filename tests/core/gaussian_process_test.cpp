@@ -1,0 +1,165 @@
+#include "auf/core/gp/gaussian_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "auf/core/error.hpp"
+#include "auf/core/rng.hpp"
+
+namespace auf::gp {
+namespace {
+
+struct Sample {
+  std::vector<Point2d> x;
+  Eigen::VectorXd latent, y;
+};
+
+// n readings at uniform random places in a size x size square, drawn from a GP with `truth`
+// around `mean_db`.
+Sample DrawFromGp(int n, double size_m, const Hyperparameters& truth, double mean_db, Rng& rng) {
+  Sample s;
+  for (int i = 0; i < n; ++i) s.x.emplace_back(rng.Uniform(0, size_m), rng.Uniform(0, size_m));
+  Eigen::MatrixXd K(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double d2 = (s.x[static_cast<std::size_t>(i)] - s.x[static_cast<std::size_t>(j)]).squaredNorm();
+      K(i, j) = truth.signal_sigma_db * truth.signal_sigma_db *
+                std::exp(-0.5 * d2 / (truth.length_scale_m * truth.length_scale_m));
+    }
+  }
+  K.diagonal().array() += 1e-8 * K(0, 0);
+  const Eigen::MatrixXd L = Eigen::LLT<Eigen::MatrixXd>(K).matrixL();
+  Eigen::VectorXd z(n), noise(n);
+  for (int i = 0; i < n; ++i) {
+    z(i) = rng.Normal();
+    noise(i) = rng.Normal(0, truth.noise_sigma_db);
+  }
+  s.latent = (L * z).array() + mean_db;
+  s.y = s.latent + noise;
+  return s;
+}
+
+TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
+  Rng rng(1);
+  const Sample s = DrawFromGp(40, 10, Hyperparameters{6, 2.5, 1.5}, 0, rng);
+  for (const Eigen::Vector3d& theta : {Eigen::Vector3d(std::log(6), std::log(2.5), std::log(1.5)),
+                                      Eigen::Vector3d(std::log(2), std::log(8), std::log(4)),
+                                      Eigen::Vector3d(std::log(15), std::log(0.7), std::log(0.5))}) {
+    Eigen::Vector3d gradient;
+    LogMarginalLikelihood(s.x, s.y, theta, &gradient);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-5;
+      Eigen::Vector3d up = theta, down = theta;
+      up(k) += h;
+      down(k) -= h;
+      const double numeric = (LogMarginalLikelihood(s.x, s.y, up, nullptr) - LogMarginalLikelihood(s.x, s.y, down, nullptr)) / (2 * h);
+      EXPECT_NEAR(gradient(k), numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << "parameter " << k;
+    }
+  }
+}
+
+TEST(GaussianProcess, FitRecoversTheHyperparametersOfItsOwnSamples) {
+  Rng rng(2);
+  const Hyperparameters truth{6.0, 3.0, 2.0};
+  const Sample s = DrawFromGp(300, 25, truth, -60, rng);
+  const GaussianProcess gp = GaussianProcess::Fit(s.x, s.y, FitParams{});
+  const Hyperparameters& h = gp.hyperparameters();
+  RecordProperty("fit", std::to_string(h.signal_sigma_db) + " " + std::to_string(h.length_scale_m) + " " +
+                            std::to_string(h.noise_sigma_db) + " evaluations " + std::to_string(gp.summary().evaluations) +
+                            " " + gp.summary().termination);
+  EXPECT_NEAR(h.length_scale_m, truth.length_scale_m, 0.25 * truth.length_scale_m);
+  EXPECT_NEAR(h.noise_sigma_db, truth.noise_sigma_db, 0.2 * truth.noise_sigma_db);
+  EXPECT_NEAR(h.signal_sigma_db, truth.signal_sigma_db, 0.4 * truth.signal_sigma_db);
+  EXPECT_TRUE(gp.summary().optimized);
+  EXPECT_EQ(gp.summary().starts, 3);
+  EXPECT_FALSE(gp.summary().at_bound);
+  EXPECT_GT(gp.summary().evaluations, 3);
+  EXPECT_FALSE(gp.summary().termination.empty());
+  // ML-II: the optimum's likelihood beats the true hyperparameters'.
+  const GaussianProcess at_truth = GaussianProcess::WithHyperparameters(s.x, s.y, truth, FitParams{});
+  EXPECT_GE(gp.summary().log_marginal_likelihood, at_truth.summary().log_marginal_likelihood - 1e-6);
+  // The posterior mean is closer to the latent signal than the noisy readings are.
+  Eigen::VectorXd mean, variance;
+  gp.Predict(s.x, mean, variance);
+  const double rmse_fit = std::sqrt((mean - s.latent).squaredNorm() / 300);
+  const double rmse_raw = std::sqrt((s.y - s.latent).squaredNorm() / 300);
+  EXPECT_LT(rmse_fit, 0.75 * rmse_raw);
+  // Deterministic.
+  EXPECT_EQ(GaussianProcess::Fit(s.x, s.y, FitParams{}).hyperparameters().length_scale_m, h.length_scale_m);
+}
+
+TEST(GaussianProcess, VarianceIsSmallNearReadingsAndThePriorFarAway) {
+  const std::vector<Point2d> x{{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+  const Eigen::VectorXd y = Eigen::Vector4d(-50, -52, -54, -56);
+  const Hyperparameters hyper{5.0, 2.0, 0.5};
+  const GaussianProcess gp = GaussianProcess::WithHyperparameters(x, y, hyper, FitParams{});
+  EXPECT_FALSE(gp.summary().optimized);
+  EXPECT_EQ(gp.summary().jitter, 0.0);
+  const Prediction near = gp.Predict(Point2d(0.5, 0.5));
+  const Prediction far = gp.Predict(Point2d(100, 100));
+  EXPECT_LT(near.variance_db2, 0.5);
+  EXPECT_NEAR(far.variance_db2, 25.0, 1e-9);
+  EXPECT_NEAR(far.mean_db, -53.0, 1e-9);  // the constant mean
+  EXPECT_NEAR(near.reading_variance_db2, near.variance_db2 + 0.25, 1e-12);
+  // Between the readings the mean lies between their values.
+  EXPECT_GT(near.mean_db, -56);
+  EXPECT_LT(near.mean_db, -50);
+  // Batch and single predictions agree.
+  Eigen::VectorXd mean, variance, reading;
+  gp.Predict({Point2d(0.5, 0.5), Point2d(100, 100)}, mean, variance, &reading);
+  EXPECT_DOUBLE_EQ(mean(0), near.mean_db);
+  EXPECT_DOUBLE_EQ(reading(1), far.reading_variance_db2);
+}
+
+TEST(GaussianProcess, LogDistanceMeanExtrapolatesThePathLoss) {
+  // Readings of -40 - 30 log10(d) around an AP at the origin, within 3-12 m.
+  Rng rng(4);
+  std::vector<Point2d> x;
+  Eigen::VectorXd y(120);
+  for (int i = 0; i < 120; ++i) {
+    const double d = rng.Uniform(3, 12), angle = rng.Uniform(0, 2 * M_PI);
+    x.emplace_back(d * std::cos(angle), d * std::sin(angle));
+    y(i) = -40 - 30 * std::log10(d) + rng.Normal(0, 1.0);
+  }
+  FitParams params;
+  params.mean = MeanFunction::kLogDistance;
+  params.ap_position_m = Point2d(0, 0);
+  const GaussianProcess gp = GaussianProcess::Fit(x, y, params);
+  // Far from the readings the prediction follows the path-loss mean, not a constant.
+  EXPECT_NEAR(gp.Predict(Point2d(60, 0)).mean_db, -40 - 30 * std::log10(60.0), 1.5);
+  EXPECT_NEAR(gp.MeanAt(Point2d(0, 30)), -40 - 30 * std::log10(30.0), 1.0);
+  const GaussianProcess constant = GaussianProcess::Fit(x, y, FitParams{});
+  EXPECT_GT(constant.Predict(Point2d(60, 0)).mean_db, -75);  // stays near the readings' mean
+}
+
+TEST(GaussianProcess, DuplicateLocationsWithoutNoiseGetJitter) {
+  const std::vector<Point2d> x{{0, 0}, {0, 0}, {1, 0}};
+  const Eigen::VectorXd y = Eigen::Vector3d(-50, -50, -55);
+  const GaussianProcess gp = GaussianProcess::WithHyperparameters(x, y, Hyperparameters{5, 2, 0}, FitParams{});
+  EXPECT_GT(gp.summary().jitter, 0.0);
+  EXPECT_NEAR(gp.Predict(Point2d(0, 0)).mean_db, -50, 1e-3);
+}
+
+TEST(GaussianProcess, BadInputIsNamed) {
+  const std::vector<Point2d> x{{0, 0}, {1, 0}, {2, 0}};
+  Eigen::VectorXd y = Eigen::Vector3d(-50, std::numeric_limits<double>::quiet_NaN(), -55);
+  try {
+    GaussianProcess::Fit(x, y, FitParams{});
+    FAIL() << "NaN accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("reading 1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(GaussianProcess::Fit({Point2d(0, 0)}, Eigen::VectorXd::Constant(1, -50), FitParams{}), InputError);
+  EXPECT_THROW(GaussianProcess::Fit(x, Eigen::Vector2d(-50, -51), FitParams{}), InputError);
+  FitParams bad;
+  bad.length_scale_min_m = 60;
+  EXPECT_THROW(GaussianProcess::Fit(x, Eigen::Vector3d(-50, -51, -52), bad), ConfigError);
+  FitParams no_ap;
+  no_ap.mean = MeanFunction::kLogDistance;
+  EXPECT_THROW(GaussianProcess::Fit(x, Eigen::Vector3d(-50, -51, -52), no_ap), ConfigError);
+}
+
+}  // namespace
+}  // namespace auf::gp
