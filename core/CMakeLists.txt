@@ -16,6 +16,7 @@ auf_set_warnings(auf_core_types)
 # auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
 add_library(auf_core
   src/gp/gaussian_process.cpp
+  src/recovery/abnormal_detection.cpp
   src/io/atomic_file.cpp
   src/io/coverage_path_json.cpp
   src/io/map_io.cpp

@@ -27,6 +27,10 @@ void FitParams::Validate() const {
   require(restarts >= 0 && restarts <= 20, "restarts", restarts, "must be in [0, 20]");
   require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
   require(gradient_tolerance > 0, "gradient_tolerance", gradient_tolerance, "must be > 0");
+  if (initial) {
+    require(initial->signal_sigma_db > 0 && initial->length_scale_m > 0 && initial->noise_sigma_db > 0,
+            "initial.noise_sigma_db", initial->noise_sigma_db, "initial hyperparameters must all be > 0");
+  }
   if (mean == MeanFunction::kLogDistance && !ap_position_m) {
     throw ConfigError("gp::FitParams.ap_position_m: required by the log-distance mean");
   }
@@ -137,23 +141,8 @@ GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, E
   GaussianProcess gp;
   gp.x_ = std::move(x_m);
   gp.y_ = std::move(y_db);
-  gp.mean_kind_ = params.mean;
-  if (params.ap_position_m) gp.ap_position_m_ = *params.ap_position_m;
-  // The mean function by least squares.
+  gp.mean_ = FitMean(gp.x_, gp.y_, params);
   const auto n = gp.y_.size();
-  if (params.mean == MeanFunction::kConstant) {
-    gp.mean_coefficients_ = Eigen::Vector2d(gp.y_.mean(), 0.0);
-  } else {
-    Eigen::MatrixXd H(n, 2);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      H(i, 0) = 1.0;
-      H(i, 1) = std::log10(std::max(1.0, (gp.x_[static_cast<std::size_t>(i)] - gp.ap_position_m_).norm()));
-    }
-    // All readings at one distance leave the slope undetermined: the constant mean then.
-    const double spread = H.col(1).maxCoeff() - H.col(1).minCoeff();
-    gp.mean_coefficients_ = spread > 1e-6 ? Eigen::Vector2d(H.colPivHouseholderQr().solve(gp.y_))
-                                          : Eigen::Vector2d(gp.y_.mean(), 0.0);
-  }
   gp.residual_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) gp.residual_(i) = gp.y_(i) - gp.MeanAt(gp.x_[static_cast<std::size_t>(i)]);
   gp.hyper_ = hyper;
@@ -162,11 +151,7 @@ GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, E
 }
 
 void GaussianProcess::Factorise() {
-  const double sf2 = hyper_.signal_sigma_db * hyper_.signal_sigma_db;
-  const double l2 = hyper_.length_scale_m * hyper_.length_scale_m;
-  Eigen::MatrixXd K = sf2 * (-0.5 / l2 * SquaredDistances(x_).array()).exp().matrix();
-  K.diagonal().array() += hyper_.noise_sigma_db * hyper_.noise_sigma_db;
-  const double jitter = FactoriseWithJitter(std::move(K), llt_);
+  const double jitter = FactoriseWithJitter(KernelMatrix(x_, hyper_), llt_);
   if (jitter < 0) {
     throw InputError(kSource, 0, "kernel matrix",
                      "of " + std::to_string(x_.size()) +
@@ -196,7 +181,10 @@ GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y
     hi = hi.cwiseMax(p);
   }
   const double extent = std::max((hi - lo).norm(), 1.0);
-  const Eigen::Vector3d first(std::log(spread), std::log(extent / 4), std::log(spread / 3));
+  const Eigen::Vector3d first = params.initial ? Eigen::Vector3d(std::log(params.initial->signal_sigma_db),
+                                                                 std::log(params.initial->length_scale_m),
+                                                                 std::log(params.initial->noise_sigma_db))
+                                               : Eigen::Vector3d(std::log(spread), std::log(extent / 4), std::log(spread / 3));
   std::vector<Eigen::Vector3d> starts{first};
   const double factors[] = {1.0 / 3, 3.0};
   for (int k = 0; k < params.restarts; ++k) {
@@ -253,9 +241,37 @@ GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y
   return gp;
 }
 
-double GaussianProcess::MeanAt(const Point2d& x) const {
-  if (mean_kind_ == MeanFunction::kConstant) return mean_coefficients_(0);
-  return mean_coefficients_(0) + mean_coefficients_(1) * std::log10(std::max(1.0, (x - ap_position_m_).norm()));
+double MeanModel::At(const Point2d& x) const {
+  if (kind == MeanFunction::kConstant) return offset_db;
+  return offset_db + slope_db_per_decade * std::log10(std::max(1.0, (x - ap_position_m).norm()));
+}
+
+MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
+  MeanModel mean;
+  mean.kind = params.mean;
+  mean.offset_db = y_db.mean();
+  if (params.mean != MeanFunction::kLogDistance) return mean;
+  AUF_CHECK(params.ap_position_m) << "log-distance mean without an AP position";
+  mean.ap_position_m = *params.ap_position_m;
+  const auto n = y_db.size();
+  Eigen::MatrixXd H(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    H(i, 0) = 1.0;
+    H(i, 1) = std::log10(std::max(1.0, (x_m[static_cast<std::size_t>(i)] - mean.ap_position_m).norm()));
+  }
+  if (H.col(1).maxCoeff() - H.col(1).minCoeff() <= 1e-6) return mean;
+  const Eigen::Vector2d coefficients = H.colPivHouseholderQr().solve(y_db);
+  mean.offset_db = coefficients(0);
+  mean.slope_db_per_decade = coefficients(1);
+  return mean;
+}
+
+Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparameters& hyper) {
+  const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
+  const double l2 = hyper.length_scale_m * hyper.length_scale_m;
+  Eigen::MatrixXd K = sf2 * (-0.5 / l2 * SquaredDistances(x_m).array()).exp().matrix();
+  K.diagonal().array() += hyper.noise_sigma_db * hyper.noise_sigma_db;
+  return K;
 }
 
 void GaussianProcess::Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,

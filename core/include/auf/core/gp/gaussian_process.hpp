@@ -41,6 +41,8 @@ struct FitParams {
   double signal_sigma_min_db = 0.5, signal_sigma_max_db = 40.0;
   double length_scale_min_m = 0.5, length_scale_max_m = 50.0;
   double noise_sigma_min_db = 0.3, noise_sigma_max_db = 15.0;
+  /// Start here instead of the data-driven start (a warm start from an earlier fit).
+  std::optional<Hyperparameters> initial;
   /// Extra starts beyond the data-driven one (length scale 1/3 and 3 times, noise 1/2 and 2
   /// times the first start's, in turn); the best likelihood wins.
   int restarts = 2;
@@ -48,6 +50,20 @@ struct FitParams {
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
   void Validate() const;                            ///< Throws ConfigError naming the field.
 };
+
+/// The fitted mean function.
+struct MeanModel {
+  MeanFunction kind = MeanFunction::kConstant;
+  Point2d ap_position_m = Point2d::Zero();
+  double offset_db = 0;          ///< a
+  double slope_db_per_decade = 0;  ///< b (0 for the constant mean)
+  double At(const Point2d& x) const;
+};
+/// The mean function by least squares (all readings at one distance: the constant mean).
+MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params);
+
+/// The kernel matrix k(x_i, x_j) plus sigma_n^2 on the diagonal.
+Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparameters& hyper);
 
 /// How a fit ended.
 struct FitSummary {
@@ -84,7 +100,8 @@ class GaussianProcess {
   void Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,
                Eigen::VectorXd* reading_variance_db2 = nullptr) const;
 
-  double MeanAt(const Point2d& x) const;          ///< The mean function alone.
+  double MeanAt(const Point2d& x) const { return mean_.At(x); }  ///< The mean function alone.
+  const MeanModel& mean() const { return mean_; }
   const Hyperparameters& hyperparameters() const { return hyper_; }
   const FitSummary& summary() const { return summary_; }
   const std::vector<Point2d>& inputs() const { return x_; }
@@ -98,9 +115,7 @@ class GaussianProcess {
   std::vector<Point2d> x_;
   Eigen::VectorXd y_;          ///< Readings.
   Eigen::VectorXd residual_;   ///< Readings minus the mean function.
-  MeanFunction mean_kind_ = MeanFunction::kConstant;
-  Point2d ap_position_m_ = Point2d::Zero();
-  Eigen::Vector2d mean_coefficients_ = Eigen::Vector2d::Zero();
+  MeanModel mean_;
   Hyperparameters hyper_;
   FitSummary summary_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

@@ -1,0 +1,130 @@
+#include "auf/core/recovery/abnormal_detection.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "auf/core/error.hpp"
+#include "auf/core/rng.hpp"
+
+namespace auf::recovery {
+namespace {
+
+struct Readings {
+  std::vector<Point2d> x;
+  Eigen::VectorXd y;
+  std::set<std::size_t> outliers;
+};
+
+// A smooth field (two sine waves, about 6 dB) with 2 dB Gaussian noise and `outlier_share`
+// readings pushed 10-25 dB off in either direction (as the peer's generator does).
+Readings Simulate(int n, double outlier_share, Rng& rng) {
+  Readings r;
+  r.y.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Point2d p(rng.Uniform(0, 20), rng.Uniform(0, 12));
+    r.x.push_back(p);
+    r.y(i) = -60 + 5 * std::sin(p.x() / 3.0) + 3 * std::cos(p.y() / 2.5) + rng.Normal(0, 2.0);
+    if (rng.Bernoulli(outlier_share)) {
+      r.y(i) += (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(10, 25);
+      r.outliers.insert(static_cast<std::size_t>(i));
+    }
+  }
+  return r;
+}
+
+struct Quality {
+  double precision, recall;
+};
+Quality Score(const AbnormalDetection& d, const std::set<std::size_t>& truth) {
+  std::size_t hits = 0;
+  for (const std::size_t i : d.abnormal) hits += truth.count(i);
+  return {d.abnormal.empty() ? 1.0 : static_cast<double>(hits) / static_cast<double>(d.abnormal.size()),
+          truth.empty() ? 1.0 : static_cast<double>(hits) / static_cast<double>(truth.size())};
+}
+
+TEST(AbnormalDetection, FindsInjectedOutliersWithFixedHyperparameters) {
+  Rng rng(3);
+  const Readings r = Simulate(300, 0.05, rng);
+  ASSERT_GT(r.outliers.size(), 8u);
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  ASSERT_TRUE(d.tested);
+  const Quality q = Score(d, r.outliers);
+  EXPECT_GE(q.precision, 0.85);
+  EXPECT_GE(q.recall, 0.9);
+  EXPECT_FALSE(d.cap_hit);
+  EXPECT_EQ(d.fits, 1);
+  EXPECT_EQ(d.first_fit.noise_sigma_db, d.final_fit.noise_sigma_db);
+  ASSERT_EQ(d.predicted_db.size(), d.abnormal.size());
+  ASSERT_EQ(d.residuals.size(), d.abnormal.size());
+  for (const double residual : d.residuals) EXPECT_GT(residual, 1.96);
+  // Removal order is by decreasing residual in the main (the largest first).
+  EXPECT_GE(d.residuals.front(), d.residuals.back());
+}
+
+TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {
+  Rng rng(4);
+  const Readings r = Simulate(120, 0.08, rng);
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  ASSERT_FALSE(d.abnormal.empty());
+  // The same hyperparameters on the kept readings, factorised from scratch.
+  std::vector<Point2d> kept_x;
+  std::vector<double> kept_y;
+  const std::set<std::size_t> removed(d.abnormal.begin(), d.abnormal.end());
+  for (std::size_t i = 0; i < r.x.size(); ++i) {
+    if (removed.count(i)) continue;
+    kept_x.push_back(r.x[i]);
+    kept_y.push_back(r.y(static_cast<Eigen::Index>(i)));
+  }
+  const gp::GaussianProcess fresh = gp::GaussianProcess::WithHyperparameters(
+      kept_x, Eigen::Map<const Eigen::VectorXd>(kept_y.data(), static_cast<Eigen::Index>(kept_y.size())), d.final_fit,
+      gp::FitParams{});
+  for (std::size_t k = 0; k < d.abnormal.size(); ++k) {
+    EXPECT_NEAR(d.predicted_db[k], fresh.Predict(r.x[d.abnormal[k]]).mean_db, 1e-7);
+  }
+}
+
+TEST(AbnormalDetection, ReoptimisingAfterEveryRemovalPeelsNormalReadings) {
+  Rng rng(5);
+  const Readings r = Simulate(200, 0.05, rng);
+  AbnormalDetectionParams reoptimise;
+  reoptimise.refit = RefitRule::kReoptimise;
+  const AbnormalDetection fixed = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  const AbnormalDetection peeled = DetectAbnormal(r.x, r.y, reoptimise);
+  EXPECT_GT(peeled.fits, 1);
+  EXPECT_LT(peeled.final_fit.noise_sigma_db, fixed.final_fit.noise_sigma_db);
+  EXPECT_GE(peeled.abnormal.size(), fixed.abnormal.size());
+  EXPECT_LE(Score(peeled, r.outliers).precision, Score(fixed, r.outliers).precision);
+}
+
+TEST(AbnormalDetection, CleanDataKeepsAlmostEverything) {
+  Rng rng(6);
+  const Readings r = Simulate(200, 0.0, rng);
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  // Without outliers the 1.96 rule may flag a few tail readings, never many.
+  EXPECT_LE(d.abnormal.size(), 8u);
+}
+
+TEST(AbnormalDetection, CapsSmallInputsAndBadParams) {
+  Rng rng(7);
+  Readings r = Simulate(6, 0.0, rng);
+  EXPECT_FALSE(DetectAbnormal(r.x, r.y, AbnormalDetectionParams{}).tested);
+  // 60 readings of a flat field, three of them 30 dB off; a 2 % cap stops after ceil(1.2) = 2.
+  r = Simulate(60, 0.0, rng);
+  for (const Eigen::Index spike : {5, 25, 45}) r.y(spike) += 30;
+  AbnormalDetectionParams capped;
+  capped.max_remove_fraction = 0.02;
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, capped);
+  EXPECT_TRUE(d.cap_hit);
+  ASSERT_EQ(d.abnormal.size(), 2u);
+  for (const std::size_t i : d.abnormal) EXPECT_TRUE(i == 5 || i == 25 || i == 45) << i;
+  AbnormalDetectionParams bad;
+  bad.threshold = 0;
+  EXPECT_THROW(DetectAbnormal(r.x, r.y, bad), ConfigError);
+  EXPECT_THROW(DetectAbnormal(r.x, Eigen::VectorXd::Zero(3), AbnormalDetectionParams{}), InputError);
+}
+
+}  // namespace
+}  // namespace auf::recovery
