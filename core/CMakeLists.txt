@@ -17,6 +17,8 @@ auf_set_warnings(auf_core_types)
 add_library(auf_core
   src/gp/gaussian_process.cpp
   src/recovery/abnormal_detection.cpp
+  src/recovery/svr.cpp
+  src/recovery/lost_recovery.cpp
   src/io/atomic_file.cpp
   src/io/coverage_path_json.cpp
   src/io/map_io.cpp

@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// epsilon-SVR with an RBF kernel on 2-D locations, trained by libsvm (Chang and Lin 2011); the
+/// trained decision function f(x) = sum_i c_i exp(-gamma |x - s_i|^2) - rho is kept as plain
+/// arrays, so a model owns its data and predicts without libsvm's node lists.
+
+#include <cstdint>
+#include <vector>
+
+#include "auf/core/types/geometry.hpp"
+
+namespace auf::recovery {
+
+struct SvrSettings {
+  double c = 10.0;               ///< Box constraint C.
+  double gamma_per_m2 = 0.05;    ///< RBF width on raw metre inputs.
+  double epsilon_db = 0.5;       ///< Insensitive tube half-width.
+  double tolerance = 1e-3;       ///< libsvm stopping tolerance.
+  void Validate() const;         ///< Throws ConfigError naming the field.
+};
+
+class SvrModel {
+ public:
+  /// Trains on (x_i, y_i). \throws InputError for sizes that differ, no data or a non-finite value.
+  static SvrModel Train(const std::vector<Point2d>& x_m, const std::vector<double>& y, const SvrSettings& settings);
+  double Predict(const Point2d& x) const;
+  std::size_t support_vectors() const { return support_.size(); }
+  const SvrSettings& settings() const { return settings_; }
+
+ private:
+  SvrSettings settings_;
+  std::vector<Point2d> support_;
+  std::vector<double> coefficient_;
+  double rho_ = 0;
+};
+
+/// k-fold cross-validation RMSE of `settings` on (x, y): folds by a seeded shuffle.
+double CrossValidationRmse(const std::vector<Point2d>& x_m, const std::vector<double>& y, const SvrSettings& settings,
+                           int folds, std::uint64_t seed);
+
+}  // namespace auf::recovery

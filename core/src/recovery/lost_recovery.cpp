@@ -1,0 +1,188 @@
+#include "auf/core/recovery/lost_recovery.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
+#include <string>
+
+#include "auf/core/error.hpp"
+
+namespace auf::recovery {
+
+void LostRecoveryParams::Validate() const {
+  auto require = [](bool ok, const char* field, const std::string& rule) {
+    if (!ok) throw ConfigError(std::string("LostRecoveryParams.") + field + ": " + rule);
+  };
+  fixed.Validate();
+  require(!cross_validate || (!c_grid.empty() && !gamma_grid_per_m2.empty() && !epsilon_grid_db.empty()), "c_grid",
+          "the grids must not be empty when cross-validating");
+  for (const auto* grid : {&c_grid, &gamma_grid_per_m2, &epsilon_grid_db}) {
+    for (const double v : *grid) require(v > 0 && std::isfinite(v), "c_grid", "grid values must be finite and > 0");
+  }
+  require(folds >= 2, "folds", "= " + std::to_string(folds) + ": must be >= 2");
+  require(max_cv_pairs >= folds, "max_cv_pairs", "= " + std::to_string(max_cv_pairs) + ": must be >= folds");
+  require(min_region_pairs >= 1, "min_region_pairs", "= " + std::to_string(min_region_pairs) + ": must be >= 1");
+  require(min_pairs >= 1, "min_pairs", "= " + std::to_string(min_pairs) + ": must be >= 1");
+  require(std::isfinite(both_lost_dbm), "both_lost_dbm", "must be finite");
+}
+
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
+
+bool Heard(const FingerprintDatabase& db, std::size_t location, std::size_t ap, Band band) {
+  return db.provenance(location, ap, band) != Provenance::kLost && std::isfinite(db.rssi_dbm(location, ap, band));
+}
+
+// The settings with the lowest cross-validation RMSE on a strided subsample of the pairs.
+std::pair<SvrSettings, double> ChooseSettings(const std::vector<Point2d>& x, const std::vector<double>& d,
+                                              const LostRecoveryParams& params) {
+  std::vector<Point2d> sx;
+  std::vector<double> sd;
+  const std::size_t stride = (x.size() + static_cast<std::size_t>(params.max_cv_pairs) - 1) /
+                             static_cast<std::size_t>(params.max_cv_pairs);
+  for (std::size_t i = 0; i < x.size(); i += std::max<std::size_t>(1, stride)) {
+    sx.push_back(x[i]);
+    sd.push_back(d[i]);
+  }
+  SvrSettings best = params.fixed;
+  double best_rmse = std::numeric_limits<double>::infinity();
+  if (sx.size() < static_cast<std::size_t>(params.folds) * 2) return {best, 0.0};
+  for (const double c : params.c_grid) {
+    for (const double gamma : params.gamma_grid_per_m2) {
+      for (const double epsilon : params.epsilon_grid_db) {
+        SvrSettings s = params.fixed;
+        s.c = c;
+        s.gamma_per_m2 = gamma;
+        s.epsilon_db = epsilon;
+        const double rmse = CrossValidationRmse(sx, sd, s, params.folds, params.seed);
+        if (rmse < best_rmse - 1e-12) {
+          best_rmse = rmse;
+          best = s;
+        }
+      }
+    }
+  }
+  return {best, best_rmse};
+}
+
+}  // namespace
+
+LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector<int>& region_of_location,
+                                      const ApTable& aps, const LostRecoveryParams& params) {
+  params.Validate();
+  if (region_of_location.size() != db.location_count()) {
+    throw InputError("<lost recovery>", 0, "regions",
+                     "= " + std::to_string(region_of_location.size()) + " for " + std::to_string(db.location_count()) +
+                         " locations: must be one per location");
+  }
+  if (aps.size() != db.ap_count()) {
+    throw InputError("<lost recovery>", 0, "access points",
+                     "= " + std::to_string(aps.size()) + " for a database of " + std::to_string(db.ap_count()));
+  }
+  const std::size_t n = db.location_count();
+  LostRecoveryReport report;
+  // The floor's median band difference, the fallback of APs with (almost) no pairs.
+  std::vector<double> all_differences;
+  for (std::size_t a = 0; a < aps.size(); ++a) {
+    if (!aps[a].IsDualBand()) continue;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (Heard(db, i, a, Band::k2G4) && Heard(db, i, a, Band::k5G)) {
+        all_differences.push_back(db.rssi_dbm(i, a, Band::k2G4) - db.rssi_dbm(i, a, Band::k5G));
+      }
+    }
+  }
+  report.floor_median_difference_db = Median(all_differences);
+
+  for (std::size_t a = 0; a < aps.size(); ++a) {
+    ApLostRecovery ap;
+    ap.ap = static_cast<int>(a);
+    ap.settings = params.fixed;
+    auto fill_weak = [&](std::size_t i, Band band) {
+      db.Set(i, a, band, params.both_lost_dbm, Provenance::kFilledWeak);
+      ++ap.filled_weak;
+    };
+    if (!aps[a].IsDualBand()) {
+      ap.model = DifferenceModel::kSingleBand;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (const Band band : kBands) {
+          if (aps[a].HasBand(band) && !Heard(db, i, a, band)) fill_weak(i, band);
+        }
+      }
+      report.filled_weak += ap.filled_weak;
+      report.aps.push_back(ap);
+      continue;
+    }
+    // Pairs, overall and per region.
+    std::vector<Point2d> x;
+    std::vector<double> d;
+    std::map<int, std::pair<std::vector<Point2d>, std::vector<double>>> by_region;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!Heard(db, i, a, Band::k2G4) || !Heard(db, i, a, Band::k5G)) continue;
+      const double diff = db.rssi_dbm(i, a, Band::k2G4) - db.rssi_dbm(i, a, Band::k5G);
+      x.push_back(db.locations_m()[i]);
+      d.push_back(diff);
+      by_region[region_of_location[i]].first.push_back(db.locations_m()[i]);
+      by_region[region_of_location[i]].second.push_back(diff);
+    }
+    ap.pairs = static_cast<int>(x.size());
+    std::optional<SvrModel> floor_model;
+    std::map<int, SvrModel> region_models;
+    if (ap.pairs < params.min_pairs) {
+      ap.model = DifferenceModel::kFloorMedian;
+    } else {
+      if (params.cross_validate) std::tie(ap.settings, ap.cv_rmse_db) = ChooseSettings(x, d, params);
+      floor_model = SvrModel::Train(x, d, ap.settings);
+      for (const auto& [region, samples] : by_region) {
+        if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) {
+          region_models.emplace(region, SvrModel::Train(samples.first, samples.second, ap.settings));
+        }
+      }
+    }
+    std::map<int, bool> counted_floor_model;
+    auto difference_at = [&](std::size_t i) {
+      if (!floor_model) return report.floor_median_difference_db;
+      const auto it = region_models.find(region_of_location[i]);
+      if (it != region_models.end()) return it->second.Predict(db.locations_m()[i]);
+      if (!counted_floor_model[region_of_location[i]]) {
+        counted_floor_model[region_of_location[i]] = true;
+        ++ap.regions_on_floor_model;
+      }
+      return floor_model->Predict(db.locations_m()[i]);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool has24 = Heard(db, i, a, Band::k2G4), has5 = Heard(db, i, a, Band::k5G);
+      if (has24 && has5) continue;
+      if (!has24 && !has5) {
+        fill_weak(i, Band::k2G4);
+        fill_weak(i, Band::k5G);
+        continue;
+      }
+      const double diff = difference_at(i);
+      if (has5) {
+        db.Set(i, a, Band::k2G4, std::max(params.both_lost_dbm, db.rssi_dbm(i, a, Band::k5G) + diff),
+               Provenance::kRecoveredDualBand);
+        ++ap.recovered_2g4;
+      } else {
+        db.Set(i, a, Band::k5G, std::max(params.both_lost_dbm, db.rssi_dbm(i, a, Band::k2G4) - diff),
+               Provenance::kRecoveredDualBand);
+        ++ap.recovered_5g;
+      }
+    }
+    report.recovered += ap.recovered_2g4 + ap.recovered_5g;
+    report.filled_weak += ap.filled_weak;
+    report.aps.push_back(ap);
+  }
+  return report;
+}
+
+}  // namespace auf::recovery
