@@ -26,6 +26,12 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CGAL REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree registration)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+# The GP's Cholesky factorisations and inverses go to OpenBLAS's LAPACK (dpotrf, dpotri): at the
+# kernel sizes of a region (100-1000 readings) it is 4-5x faster than Eigen's own blocked code
+# built for the baseline x86-64 ISA, as it picks its kernels for the CPU at run time.
+set(BLA_VENDOR OpenBLAS)
+find_package(LAPACK REQUIRED)
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(Cairo REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-svg)
 pkg_check_modules(FreeType REQUIRED IMPORTED_TARGET freetype2)

@@ -12,7 +12,7 @@ cd "$(dirname "$0")"
 readonly PACKAGES=(
   cmake g++ make pkg-config git ca-certificates
   libeigen3-dev libopencv-dev libosmesa6-dev libpcl-dev libcgal-dev
-  libsvm-dev liblbfgspp-dev libcairo2-dev fonts-dejavu-core
+  libsvm-dev liblbfgspp-dev libopenblas-dev libcairo2-dev fonts-dejavu-core
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libsqlite3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -16,12 +16,15 @@ auf_set_warnings(auf_core_types)
 # auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
 add_library(auf_core
   src/gp/gaussian_process.cpp
+  src/gp/lapack.cpp
   src/recovery/abnormal_detection.cpp
   src/recovery/svr.cpp
   src/recovery/lost_recovery.cpp
+  src/recovery/signal_recovery.cpp
   src/io/atomic_file.cpp
   src/io/coverage_path_json.cpp
   src/io/map_io.cpp
+  src/io/peer_csv.cpp
   src/io/radio_study_json.cpp
   src/io/raster_image_io.cpp
   src/io/scan_logs.cpp
@@ -41,5 +44,5 @@ target_include_directories(auf_core PUBLIC
 target_link_libraries(auf_core
   PUBLIC auf_core_types nlohmann_json::nlohmann_json spdlog::spdlog
   PRIVATE yaml-cpp SQLite::SQLite3 OpenSSL::Crypto opencv_core opencv_imgcodecs
-          auf_libsvm auf_lbfgspp)
+          auf_libsvm auf_lbfgspp Threads::Threads LAPACK::LAPACK)
 auf_set_warnings(auf_core)

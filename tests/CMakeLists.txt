@@ -9,7 +9,7 @@ target_compile_definitions(auf_test_support PUBLIC
 auf_add_test_suite(core
   SOURCES core/error_rng_test.cpp core/types_test.cpp core/map_io_test.cpp
           core/scan_logs_test.cpp core/auf_wide_csv_test.cpp core/scenario_yaml_test.cpp
-          core/run_store_test.cpp core/gaussian_process_test.cpp core/abnormal_detection_test.cpp core/lost_recovery_test.cpp
+          core/run_store_test.cpp core/gaussian_process_test.cpp core/abnormal_detection_test.cpp core/lost_recovery_test.cpp core/signal_recovery_test.cpp core/peer_csv_test.cpp
   LIBS auf_core)
 auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp robot/radio_test.cpp robot/studies_test.cpp robot/inflation_free_space_test.cpp robot/segmentation_test.cpp robot/map_discovery_test.cpp robot/coverage_planner_test.cpp robot/motion_test.cpp robot/survey_execution_test.cpp LIBS auf_robot)
 auf_add_test_suite(render
@@ -22,7 +22,7 @@ target_compile_definitions(auf_render_golden_tests PRIVATE
   AUF_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
 auf_add_test_suite(reports SOURCES reports/html_test.cpp reports/report_test.cpp reports/compare_test.cpp LIBS auf_reports)
 auf_add_test_suite(gui
-  SOURCES gui-headless/pipeline_test.cpp
+  SOURCES gui-headless/pipeline_test.cpp gui-headless/recover_command_test.cpp
   LIBS auf_app
   LABELS e2e)
 target_compile_definitions(auf_gui_tests PRIVATE AUF_CLI_PATH="$<TARGET_FILE:auf>")

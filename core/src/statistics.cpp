@@ -7,6 +7,15 @@
 
 namespace auf {
 
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  if (values.size() % 2) return *mid;
+  return 0.5 * (*mid + *std::max_element(values.begin(), mid));
+}
+
+
 namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 }  // namespace

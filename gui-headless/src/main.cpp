@@ -13,6 +13,7 @@
 #include "auf/core/version.hpp"
 #include "auf/gui/image_diff_command.hpp"
 #include "auf/gui/pipeline.hpp"
+#include "auf/gui/recover_command.hpp"
 #include "auf/gui/segment_command.hpp"
 #include "progress_bar.hpp"
 
@@ -168,6 +169,38 @@ int main(int argc, char** argv) {
   segment_eval->add_option("--resolution", eval_resolution, "Metres per pixel of the images")->capture_default_str();
   segment_eval->add_option("--csv", eval_csv, "Per-map CSV to write");
 
+  // auf recover-peer
+  auto* recover_peer = app.add_subcommand(
+      "recover-peer", "Signal recovery and GP map (stages a-d) on the scikit-learn peer's input files");
+  auf::gui::PeerRecoverRequest recover_request;
+  std::string recover_dir, recover_out, recover_refit = "fixed";
+  bool recover_no_prev = false, recover_fixed_svr = false;
+  recover_peer->add_option("data", recover_dir, "Folder with scans.csv, floor.json (prev_scans.csv, truth*.csv optional)")
+      ->required();
+  recover_peer->add_option("--out", recover_out, "Folder for stage_a_db.csv, recovered_db.csv, gp_map.csv, timings.json, quality.json");
+  recover_peer->add_option("--threads", recover_request.params.threads, "Worker threads over (region, AP, band) tasks")
+      ->capture_default_str();
+  recover_peer->add_option("--refit", recover_refit, "After each removal: fixed (hyperparameters kept) or reoptimise")
+      ->check(CLI::IsMember({"fixed", "reoptimise"}))
+      ->capture_default_str();
+  recover_peer->add_option("--border-margin", recover_request.params.border_margin_m,
+                           "Metres of neighbouring scans each region's map fit also takes (0: the peer's rule)")
+      ->capture_default_str();
+  bool recover_map_reuse = false;
+  recover_peer->add_flag("--map-reuse", recover_map_reuse,
+                         "Reuse the detection's hyperparameters for the map instead of re-running ML-II");
+  recover_peer->add_option("--restarts", recover_request.params.abnormal.fit.restarts,
+                           "Extra ML-II starts per GP fit beyond the data-driven one")
+      ->capture_default_str();
+  recover_peer->add_option("--fit-points", recover_request.params.abnormal.fit.max_fit_points,
+                           "ML-II on at most this many readings per task (0 = all)")
+      ->capture_default_str();
+  recover_peer->add_option("--map-fit-points", recover_request.params.map_max_fit_points,
+                           "Map ML-II on at most this many cells per task (0 = all)")
+      ->capture_default_str();
+  recover_peer->add_flag("--fixed-svr", recover_fixed_svr, "SVR with the peer's C = 10, gamma = 0.05, epsilon = 0.5 (no CV)");
+  recover_peer->add_flag("--no-prev", recover_no_prev, "Ignore prev_scans.csv (abnormal cells take the GP prediction)");
+
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
   std::string info_run;
@@ -242,6 +275,17 @@ int main(int argc, char** argv) {
       std::optional<std::filesystem::path> csv;
       if (!eval_csv.empty()) csv = eval_csv;
       auf::gui::RunSegmentEval(eval_dir, eval_resolution, {}, std::cout, csv);
+    } else if (*recover_peer) {
+      recover_request.data_dir = recover_dir;
+      if (!recover_out.empty()) recover_request.out_dir = recover_out;
+      recover_request.use_previous = !recover_no_prev;
+      recover_request.params.abnormal.refit =
+          recover_refit == "fixed" ? auf::recovery::RefitRule::kFixed : auf::recovery::RefitRule::kReoptimise;
+      recover_request.params.lost.cross_validate = !recover_fixed_svr;
+      recover_request.params.map_reoptimise = !recover_map_reuse;
+      const auto result = auf::gui::RunPeerRecover(recover_request);
+      std::cout << result.timings.dump() << "\n";
+      if (result.quality) std::cout << result.quality->dump() << "\n";
     } else if (*info) {
       std::cout << auf::gui::DescribeRun(info_run);
     }

@@ -136,6 +136,8 @@ Rgba ProvenanceColor(Provenance provenance) {
       return {230, 159, 0, 255};  // orange
     case Provenance::kFilledWeak:
       return {0, 0, 0, 255};  // black
+    case Provenance::kPredictedByGp:
+      return {86, 180, 233, 255};  // sky blue
   }
   return {0, 0, 0, 255};
 }

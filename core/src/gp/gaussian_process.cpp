@@ -11,6 +11,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "gp/lapack.hpp"
 
 namespace auf::gp {
 
@@ -26,6 +27,7 @@ void FitParams::Validate() const {
           noise_sigma_min_db, "must be in (0, noise_sigma_max_db)");
   require(restarts >= 0 && restarts <= 20, "restarts", restarts, "must be in [0, 20]");
   require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  require(max_fit_points == 0 || max_fit_points >= 8, "max_fit_points", max_fit_points, "must be 0 (all) or >= 8");
   require(gradient_tolerance > 0, "gradient_tolerance", gradient_tolerance, "must be > 0");
   if (initial) {
     require(initial->signal_sigma_db > 0 && initial->length_scale_m > 0 && initial->noise_sigma_db > 0,
@@ -81,14 +83,55 @@ void CheckInputs(const std::vector<Point2d>& x, const Eigen::VectorXd& y) {
   }
 }
 
+// The log marginal likelihood and its gradient for one data set, with the squared distances
+// computed once and every n x n buffer kept between evaluations (a fresh allocation per
+// evaluation is a fresh mmap above glibc's threshold, and page faults then cost as much as the
+// arithmetic).
+class LikelihoodWorkspace {
+ public:
+  LikelihoodWorkspace(const std::vector<Point2d>& x, const Eigen::VectorXd& r)
+      : r_(r), d2_(SquaredDistances(x)), kf_(d2_.rows(), d2_.cols()), k_(d2_.rows(), d2_.cols()) {}
+
+  double Evaluate(const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
+    const auto n = r_.size();
+    const double sf2 = std::exp(2 * log_hyper(0)), l2 = std::exp(2 * log_hyper(1)), sn2 = std::exp(2 * log_hyper(2));
+    kf_ = sf2 * (-0.5 / l2 * d2_.array()).exp().matrix();
+    k_ = kf_;
+    k_.diagonal().array() += sn2;
+    if (!detail::CholeskyInPlace(k_)) return -std::numeric_limits<double>::infinity();
+    alpha_ = r_;
+    k_.triangularView<Eigen::Lower>().solveInPlace(alpha_);
+    k_.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_);
+    const double log_det = 2 * k_.diagonal().array().log().sum();
+    const double lml = -0.5 * r_.dot(alpha_) - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
+    if (gradient) {
+      // d lml / d theta_j = 1/2 tr((alpha alpha^T - K^-1) dK/dtheta_j)   (R&W eq. 5.9), with
+      // dK/dlog sigma_f = 2 Kf, dK/dlog l = Kf o D2 / l^2, dK/dlog sigma_n = 2 sigma_n^2 I.
+      detail::InverseFromCholesky(k_);
+      const Eigen::MatrixXd& inverse_ = k_;
+      const double akfa = alpha_.dot(kf_ * alpha_);
+      (*gradient)(0) = akfa - (inverse_.array() * kf_.array()).sum();
+      kf_.array() *= d2_.array() / l2;  // now Kf o D2 / l^2
+      (*gradient)(1) = 0.5 * (alpha_.dot(kf_ * alpha_) - (inverse_.array() * kf_.array()).sum());
+      (*gradient)(2) = sn2 * (alpha_.squaredNorm() - inverse_.trace());
+    }
+    return lml;
+  }
+
+ private:
+  const Eigen::VectorXd& r_;
+  Eigen::MatrixXd d2_, kf_, k_;  // k_: K, then its factor, then its inverse
+  Eigen::VectorXd alpha_;
+};
+
 // The L-BFGS-B objective: minus the log marginal likelihood over log hyperparameters.
 class Objective {
  public:
-  Objective(const std::vector<Point2d>& x, const Eigen::VectorXd& r) : x_(x), r_(r) {}
+  Objective(const std::vector<Point2d>& x, const Eigen::VectorXd& r) : workspace_(x, r) {}
   double operator()(const Eigen::VectorXd& theta, Eigen::VectorXd& gradient) {
     ++evaluations;
     Eigen::Vector3d g;
-    const double lml = LogMarginalLikelihood(x_, r_, theta.head<3>(), &g);
+    const double lml = workspace_.Evaluate(theta.head<3>(), &g);
     if (!std::isfinite(lml)) {
       // Unfactorisable corner: a steep wall pushing back towards more noise.
       gradient = Eigen::Vector3d(0, 0, -1e3);
@@ -100,34 +143,15 @@ class Objective {
   int evaluations = 0;
 
  private:
-  const std::vector<Point2d>& x_;
-  const Eigen::VectorXd& r_;
+  LikelihoodWorkspace workspace_;
 };
 
 }  // namespace
 
 double LogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db,
                              const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
-  const auto n = residual_db.size();
-  const double sf2 = std::exp(2 * log_hyper(0)), l2 = std::exp(2 * log_hyper(1)), sn2 = std::exp(2 * log_hyper(2));
-  const Eigen::MatrixXd d2 = SquaredDistances(x_m);
-  const Eigen::MatrixXd Kf = sf2 * (-0.5 / l2 * d2.array()).exp().matrix();
-  Eigen::MatrixXd K = Kf;
-  K.diagonal().array() += sn2;
-  Eigen::LLT<Eigen::MatrixXd> llt(K);
-  if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd alpha = llt.solve(residual_db);
-  const double log_det = 2 * llt.matrixLLT().diagonal().array().log().sum();
-  const double lml = -0.5 * residual_db.dot(alpha) - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
-  if (gradient) {
-    // d lml / d theta_j = 1/2 tr((alpha alpha^T - K^-1) dK/dtheta_j)   (R&W eq. 5.9)
-    Eigen::MatrixXd W = -llt.solve(Eigen::MatrixXd::Identity(n, n));
-    W.noalias() += alpha * alpha.transpose();
-    (*gradient)(0) = 0.5 * (W.array() * (2 * Kf).array()).sum();
-    (*gradient)(1) = 0.5 * (W.array() * Kf.array() * (d2.array() / l2)).sum();
-    (*gradient)(2) = 0.5 * W.diagonal().sum() * 2 * sn2;
-  }
-  return lml;
+  LikelihoodWorkspace workspace(x_m, residual_db);
+  return workspace.Evaluate(log_hyper, gradient);
 }
 
 GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
@@ -164,19 +188,22 @@ void GaussianProcess::Factorise() {
                                      0.5 * static_cast<double>(residual_.size()) * std::log(2 * M_PI);
 }
 
-GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y_db, const FitParams& params) {
+HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
   params.Validate();
   CheckInputs(x_m, y_db);
-  // The mean function first (with placeholder hyperparameters), then ML-II on its residuals.
-  GaussianProcess gp = WithHyperparameters(std::move(x_m), std::move(y_db), Hyperparameters{}, params);
+  // The mean function first, then ML-II on its residuals.
+  HyperparameterFit fit;
+  fit.mean = FitMean(x_m, y_db, params);
+  Eigen::VectorXd residual(y_db.size());
+  for (Eigen::Index i = 0; i < y_db.size(); ++i) residual(i) = y_db(i) - fit.mean.At(x_m[static_cast<std::size_t>(i)]);
   const Eigen::Vector3d lower(std::log(params.signal_sigma_min_db), std::log(params.length_scale_min_m),
                               std::log(params.noise_sigma_min_db));
   const Eigen::Vector3d upper(std::log(params.signal_sigma_max_db), std::log(params.length_scale_max_m),
                               std::log(params.noise_sigma_max_db));
   // The data-driven start: the residuals' spread, a quarter of the extent, a third of the spread.
-  const double spread = std::max(std::sqrt((gp.residual_.array() - gp.residual_.mean()).square().mean()), 1.0);
-  Point2d lo = gp.x_.front(), hi = gp.x_.front();
-  for (const Point2d& p : gp.x_) {
+  const double spread = std::max(std::sqrt((residual.array() - residual.mean()).square().mean()), 1.0);
+  Point2d lo = x_m.front(), hi = x_m.front();
+  for (const Point2d& p : x_m) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
@@ -200,12 +227,35 @@ GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y
   solver_params.max_linesearch = 40;
   solver_params.past = 1;        // also stop when the likelihood no longer improves...
   solver_params.delta = 1e-9;    // ...by this relative amount
-  Objective objective(gp.x_, gp.residual_);
+  // The readings ML-II sees: all, or an evenly strided subsample.
+  std::vector<Point2d> fit_x;
+  Eigen::VectorXd fit_r;
+  const auto n = static_cast<std::size_t>(residual.size());
+  if (params.max_fit_points > 0 && n > static_cast<std::size_t>(params.max_fit_points)) {
+    const auto m = static_cast<std::size_t>(params.max_fit_points);
+    fit_r.resize(static_cast<Eigen::Index>(m));
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = k * n / m;
+      fit_x.push_back(x_m[i]);
+      fit_r(static_cast<Eigen::Index>(k)) = residual(static_cast<Eigen::Index>(i));
+    }
+  } else {
+    fit_x = x_m;
+    fit_r = residual;
+  }
+  Objective objective(fit_x, fit_r);
   FitSummary summary;
   summary.optimized = true;
   double best = std::numeric_limits<double>::infinity();
   Eigen::Vector3d best_theta = first.cwiseMax(lower).cwiseMin(upper);
   for (const Eigen::Vector3d& start : starts) {
+    if (summary.starts > 0 && params.restarts_only_if_doubtful && summary.termination == "converged") {
+      bool at_bound = false;
+      for (int k = 0; k < 3; ++k) {
+        at_bound = at_bound || best_theta(k) <= lower(k) + 1e-6 || best_theta(k) >= upper(k) - 1e-6;
+      }
+      if (!at_bound) break;
+    }
     Eigen::VectorXd theta = start.cwiseMax(lower).cwiseMin(upper);
     double value = 0;
     int iterations = 0;
@@ -233,10 +283,18 @@ GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y
   for (int k = 0; k < 3; ++k) {
     if (best_theta(k) <= lower(k) + 1e-6 || best_theta(k) >= upper(k) - 1e-6) summary.at_bound = true;
   }
-  gp.hyper_ = Hyperparameters{std::exp(best_theta(0)), std::exp(best_theta(1)), std::exp(best_theta(2))};
-  gp.Factorise();
+  fit.hyperparameters = Hyperparameters{std::exp(best_theta(0)), std::exp(best_theta(1)), std::exp(best_theta(2))};
+  summary.log_marginal_likelihood = -best;  // on the readings ML-II saw
+  fit.summary = summary;
+  return fit;
+}
+
+GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y_db, const FitParams& params) {
+  const HyperparameterFit fit = FitHyperparameters(x_m, y_db, params);
+  GaussianProcess gp = WithHyperparameters(std::move(x_m), std::move(y_db), fit.hyperparameters, params);
+  FitSummary summary = fit.summary;
   summary.jitter = gp.summary_.jitter;
-  summary.log_marginal_likelihood = gp.summary_.log_marginal_likelihood;
+  summary.log_marginal_likelihood = gp.summary_.log_marginal_likelihood;  // on every reading
   gp.summary_ = summary;
   return gp;
 }

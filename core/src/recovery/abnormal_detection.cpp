@@ -1,12 +1,12 @@
 #include "auf/core/recovery/abnormal_detection.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "gp/lapack.hpp"
 
 namespace auf::recovery {
 
@@ -25,20 +25,11 @@ void AbnormalDetectionParams::Validate() const {
 
 namespace {
 
-// Removes row and column j of a square matrix.
-void RemoveRowAndColumn(Eigen::MatrixXd& m, Eigen::Index j) {
-  const Eigen::Index n = m.rows();
-  if (j + 1 < n) {
-    m.block(j, 0, n - 1 - j, n) = m.block(j + 1, 0, n - 1 - j, n).eval();
-    m.block(0, j, n, n - 1 - j) = m.block(0, j + 1, n, n - 1 - j).eval();
-  }
-  m.conservativeResize(n - 1, n - 1);
-}
-
 Eigen::MatrixXd InverseKernel(const std::vector<Point2d>& x, const gp::Hyperparameters& hyper) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(gp::KernelMatrix(x, hyper));
-  AUF_CHECK(llt.info() == Eigen::Success) << "kernel matrix not positive definite (sigma_n " << hyper.noise_sigma_db << ")";
-  return llt.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(x.size()), static_cast<Eigen::Index>(x.size())));
+  Eigen::MatrixXd k = gp::KernelMatrix(x, hyper);
+  AUF_CHECK(gp::detail::CholeskyInPlace(k)) << "kernel matrix not positive definite (sigma_n " << hyper.noise_sigma_db << ")";
+  gp::detail::InverseFromCholesky(k);
+  return k;
 }
 
 }  // namespace
@@ -52,67 +43,91 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
                      "= " + std::to_string(y_db.size()) + " for " + std::to_string(x_m.size()) + " locations");
   }
   if (y_db.size() < params.min_readings) return out;
-  const gp::GaussianProcess first = gp::GaussianProcess::Fit(x_m, y_db, params.fit);  // checks the values
+  const gp::HyperparameterFit first = gp::FitHyperparameters(x_m, y_db, params.fit);  // checks the values
   out.tested = true;
   out.fits = 1;
-  out.first_fit = first.hyperparameters();
+  out.first_fit = first.hyperparameters;
   gp::Hyperparameters hyper = out.first_fit;
-  const auto cap = static_cast<std::size_t>(std::ceil(params.max_remove_fraction * static_cast<double>(y_db.size())));
+  const auto n = static_cast<std::size_t>(y_db.size());
+  const auto cap = static_cast<std::size_t>(std::ceil(params.max_remove_fraction * static_cast<double>(n)));
 
-  std::vector<std::size_t> index(x_m.size());
-  std::iota(index.begin(), index.end(), 0);
-  std::vector<Point2d> x = x_m;
-  Eigen::VectorXd y = y_db;
-  Eigen::MatrixXd P = InverseKernel(x, hyper);
+  // Removed readings stay in place with zero rows and columns in P = K^-1 (the Schur complement
+  // leaves exactly that), so nothing is copied around.
+  std::vector<bool> kept(n, true);
+  std::size_t kept_count = n;
+  Eigen::MatrixXd P = InverseKernel(x_m, hyper);
   gp::MeanModel mean;
   Eigen::VectorXd alpha;
+  std::vector<Point2d> kept_x;
+  Eigen::VectorXd kept_y;
+  auto collect_kept = [&]() {
+    kept_x.clear();
+    kept_y.resize(static_cast<Eigen::Index>(kept_count));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!kept[i]) continue;
+      kept_y(static_cast<Eigen::Index>(kept_x.size())) = y_db(static_cast<Eigen::Index>(i));
+      kept_x.push_back(x_m[i]);
+    }
+  };
   auto update_posterior = [&]() {
-    mean = gp::FitMean(x, y, params.fit);
-    Eigen::VectorXd r(y.size());
-    for (Eigen::Index i = 0; i < y.size(); ++i) r(i) = y(i) - mean.At(x[static_cast<std::size_t>(i)]);
-    alpha.noalias() = P * r;
+    collect_kept();
+    mean = gp::FitMean(kept_x, kept_y, params.fit);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kept[i]) r(static_cast<Eigen::Index>(i)) = y_db(static_cast<Eigen::Index>(i)) - mean.At(x_m[i]);
+    }
+    alpha.noalias() = P.selfadjointView<Eigen::Lower>() * r;
   };
   update_posterior();
   while (true) {
     // At a training point: y - mu* = sigma_n^2 alpha, Sigma* = 2 sigma_n^2 - sigma_n^4 P_ii.
     const double sn2 = hyper.noise_sigma_db * hyper.noise_sigma_db;
-    Eigen::Index worst = 0;
+    std::size_t worst = 0;
     double worst_r = -1;
-    for (Eigen::Index i = 0; i < y.size(); ++i) {
-      const double variance = std::max(2 * sn2 - sn2 * sn2 * P(i, i), 1e-12);
-      const double r = std::abs(sn2 * alpha(i)) / std::sqrt(variance);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!kept[i]) continue;
+      const auto k = static_cast<Eigen::Index>(i);
+      const double variance = std::max(2 * sn2 - sn2 * sn2 * P(k, k), 1e-12);
+      const double r = std::abs(sn2 * alpha(k)) / std::sqrt(variance);
       if (r > worst_r) {
         worst_r = r;
         worst = i;
       }
     }
     if (worst_r <= params.threshold) break;
-    if (out.abnormal.size() >= cap || y.size() <= params.min_readings) {
+    if (out.abnormal.size() >= cap || kept_count <= static_cast<std::size_t>(params.min_readings)) {
       out.cap_hit = true;
       break;
     }
-    out.abnormal.push_back(index[static_cast<std::size_t>(worst)]);
+    out.abnormal.push_back(worst);
     out.residuals.push_back(worst_r);
-    // Remove the reading.
-    const Eigen::Index n = y.size();
-    Eigen::VectorXd p = P.col(worst);
-    const double pjj = p(worst);
-    if (worst + 1 < n) p.segment(worst, n - 1 - worst) = p.tail(n - 1 - worst).eval();
-    p.conservativeResize(n - 1);
-    if (worst + 1 < n) y.segment(worst, n - 1 - worst) = y.tail(n - 1 - worst).eval();
-    y.conservativeResize(n - 1);
-    x.erase(x.begin() + worst);
-    index.erase(index.begin() + worst);
+    kept[worst] = false;
+    --kept_count;
     if (params.refit == RefitRule::kFixed) {
-      RemoveRowAndColumn(P, worst);
-      P.noalias() -= (p / pjj) * p.transpose();  // the Schur complement: O(n^2)
+      // The Schur complement: O(n^2), and row and column `worst` become zero.
+      const auto j = static_cast<Eigen::Index>(worst);
+      const Eigen::VectorXd p = P.col(j);
+      P.noalias() -= (p / p(j)) * p.transpose();
+      P.row(j).setZero();
+      P.col(j).setZero();
     } else {
+      collect_kept();
       gp::FitParams warm = params.fit;
       warm.initial = hyper;
       warm.restarts = 0;
-      hyper = gp::GaussianProcess::Fit(x, y, warm).hyperparameters();
+      hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;
       ++out.fits;
-      P = InverseKernel(x, hyper);
+      const Eigen::MatrixXd inverse = InverseKernel(kept_x, hyper);
+      P.setZero();
+      std::vector<Eigen::Index> at;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (kept[i]) at.push_back(static_cast<Eigen::Index>(i));
+      }
+      for (std::size_t c = 0; c < at.size(); ++c) {
+        for (std::size_t r = 0; r < at.size(); ++r) {
+          P(at[r], at[c]) = inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+        }
+      }
     }
     update_posterior();
   }
@@ -122,8 +137,8 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   const double inv_2l2 = 0.5 / (hyper.length_scale_m * hyper.length_scale_m);
   for (const std::size_t removed : out.abnormal) {
     double mu = mean.At(x_m[removed]);
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      mu += sf2 * std::exp(-inv_2l2 * (x[i] - x_m[removed]).squaredNorm()) * alpha(static_cast<Eigen::Index>(i));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kept[i]) mu += sf2 * std::exp(-inv_2l2 * (x_m[i] - x_m[removed]).squaredNorm()) * alpha(static_cast<Eigen::Index>(i));
     }
     out.predicted_db.push_back(mu);
   }

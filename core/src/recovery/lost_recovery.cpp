@@ -4,11 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <optional>
 #include <tuple>
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "auf/core/statistics.hpp"
 
 namespace auf::recovery {
 
@@ -31,14 +33,6 @@ void LostRecoveryParams::Validate() const {
 
 namespace {
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
-}
-
 bool Heard(const FingerprintDatabase& db, std::size_t location, std::size_t ap, Band band) {
   return db.provenance(location, ap, band) != Provenance::kLost && std::isfinite(db.rssi_dbm(location, ap, band));
 }
@@ -54,23 +48,40 @@ std::pair<SvrSettings, double> ChooseSettings(const std::vector<Point2d>& x, con
     sx.push_back(x[i]);
     sd.push_back(d[i]);
   }
+  // A coordinate search over the grid: gamma at the starting C, then C at the best gamma, then
+  // epsilon (5 of the 9 default combinations; the error surface is smooth in each).
   SvrSettings best = params.fixed;
-  double best_rmse = std::numeric_limits<double>::infinity();
   if (sx.size() < static_cast<std::size_t>(params.folds) * 2) return {best, 0.0};
-  for (const double c : params.c_grid) {
-    for (const double gamma : params.gamma_grid_per_m2) {
-      for (const double epsilon : params.epsilon_grid_db) {
-        SvrSettings s = params.fixed;
-        s.c = c;
-        s.gamma_per_m2 = gamma;
-        s.epsilon_db = epsilon;
-        const double rmse = CrossValidationRmse(sx, sd, s, params.folds, params.seed);
-        if (rmse < best_rmse - 1e-12) {
-          best_rmse = rmse;
-          best = s;
-        }
-      }
+  double best_rmse = std::numeric_limits<double>::infinity();
+  std::set<std::tuple<double, double, double>> tried;
+  auto try_settings = [&](const SvrSettings& s) {
+    if (!tried.insert({s.c, s.gamma_per_m2, s.epsilon_db}).second) return;
+    const double rmse = CrossValidationRmse(sx, sd, s, params.folds, params.seed);
+    if (rmse < best_rmse - 1e-12) {
+      best_rmse = rmse;
+      best = s;
     }
+  };
+  if (std::find(params.c_grid.begin(), params.c_grid.end(), best.c) == params.c_grid.end()) {
+    best.c = params.c_grid[params.c_grid.size() / 2];
+  }
+  best.epsilon_db = params.epsilon_grid_db.front();
+  for (const double gamma : params.gamma_grid_per_m2) {
+    SvrSettings s = best;
+    s.gamma_per_m2 = gamma;
+    try_settings(s);
+  }
+  const SvrSettings after_gamma = best;
+  for (const double c : params.c_grid) {
+    SvrSettings s = after_gamma;
+    s.c = c;
+    try_settings(s);
+  }
+  const SvrSettings after_c = best;
+  for (const double epsilon : params.epsilon_grid_db) {
+    SvrSettings s = after_c;
+    s.epsilon_db = epsilon;
+    try_settings(s);
   }
   return {best, best_rmse};
 }
@@ -141,7 +152,6 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
       ap.model = DifferenceModel::kFloorMedian;
     } else {
       if (params.cross_validate) std::tie(ap.settings, ap.cv_rmse_db) = ChooseSettings(x, d, params);
-      floor_model = SvrModel::Train(x, d, ap.settings);
       for (const auto& [region, samples] : by_region) {
         if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) {
           region_models.emplace(region, SvrModel::Train(samples.first, samples.second, ap.settings));
@@ -150,13 +160,14 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
     }
     std::map<int, bool> counted_floor_model;
     auto difference_at = [&](std::size_t i) {
-      if (!floor_model) return report.floor_median_difference_db;
+      if (ap.model == DifferenceModel::kFloorMedian) return report.floor_median_difference_db;
       const auto it = region_models.find(region_of_location[i]);
       if (it != region_models.end()) return it->second.Predict(db.locations_m()[i]);
       if (!counted_floor_model[region_of_location[i]]) {
         counted_floor_model[region_of_location[i]] = true;
         ++ap.regions_on_floor_model;
       }
+      if (!floor_model) floor_model = SvrModel::Train(x, d, ap.settings);  // only when a region needs it
       return floor_model->Predict(db.locations_m()[i]);
     };
     for (std::size_t i = 0; i < n; ++i) {

@@ -22,7 +22,7 @@ constexpr std::array<std::string_view, 4> kMethodNames = {"without-sojourn", "wi
                                                           "resurvey", "unspecified"};
 constexpr std::array<std::string_view, kProvenanceCount> kProvenanceNames = {
     "measured",  "lost",         "recovered-dual-band", "abnormal", "recovered-from-previous",
-    "resurveyed", "filled-weak"};
+    "resurveyed", "filled-weak",  "predicted-by-gp"};
 }  // namespace
 
 std::string_view SurveyMethodName(SurveyMethod method) {

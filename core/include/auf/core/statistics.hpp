@@ -12,6 +12,9 @@
 
 namespace auf {
 
+/// The median (the mean of the two middle values for an even count); 0 for no values.
+double Median(std::vector<double> values);
+
 /// Pearson correlation over pairs where both are finite; NaN with fewer than 3 pairs.
 double PearsonR(const std::vector<double>& a, const std::vector<double>& b);
 /// R^2 of a density histogram (bins of `bin_width` over the data range) against the normal

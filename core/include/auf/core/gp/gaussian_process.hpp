@@ -46,6 +46,13 @@ struct FitParams {
   /// Extra starts beyond the data-driven one (length scale 1/3 and 3 times, noise 1/2 and 2
   /// times the first start's, in turn); the best likelihood wins.
   int restarts = 2;
+  /// Run the extra starts only when the first one ended on a bound or did not converge (on the
+  /// peer's data at 1000 scans the extra starts never changed a flag or a map value).
+  bool restarts_only_if_doubtful = false;
+  /// ML-II on at most this many readings (an evenly strided subsample; 0 = all). The posterior
+  /// always uses every reading. Hyperparameters are few and smooth in the data: 100 readings
+  /// over a region pin them down, and the fit's cost falls with the cube of the count.
+  int max_fit_points = 0;
   int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
   void Validate() const;                            ///< Throws ConfigError naming the field.
@@ -76,6 +83,16 @@ struct FitSummary {
   double log_marginal_likelihood = 0;
   double jitter = 0;               ///< Added to the diagonal to factorise (0 when none was needed).
 };
+
+/// Hyperparameters by ML-II without the posterior (for callers that factorise themselves).
+struct HyperparameterFit {
+  Hyperparameters hyperparameters;
+  MeanModel mean;
+  FitSummary summary;
+};
+/// \throws as GaussianProcess::Fit.
+HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db,
+                                     const FitParams& params);
 
 /// One prediction: the latent signal's mean and variance, and the variance of a new reading
 /// (latent plus noise).

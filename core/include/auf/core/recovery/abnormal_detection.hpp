@@ -30,7 +30,16 @@ struct AbnormalDetectionParams {
   double max_remove_fraction = 0.2;  ///< At most this share of the readings is removed (rounded up).
   int min_readings = 8;              ///< Fewer readings: no test (a GP needs support).
   RefitRule refit = RefitRule::kFixed;
-  gp::FitParams fit;                 ///< The first fit (and the re-optimisations).
+  /// The first fit (and the re-optimisations): extra starts only when the first ends on a bound
+  /// or does not converge (on the peer's data they never changed a flag), and ML-II on at most
+  /// 400 readings (peer data, 3000 scans, 750 per task: 3.5x faster, precision 0.966 for 0.975
+  /// with all, recall 0.985 for 0.989; below about 250 readings a subsample did cost precision).
+  gp::FitParams fit = [] {
+    gp::FitParams p;
+    p.restarts_only_if_doubtful = true;
+    p.max_fit_points = 400;
+    return p;
+  }();
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
 

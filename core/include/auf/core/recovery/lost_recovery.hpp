@@ -7,7 +7,8 @@
 /// both bands (or on a single-band AP) is filled with the named weak value, -100 dBm.
 ///
 /// Model choice. C, gamma and epsilon are chosen per AP by k-fold cross-validation on a small
-/// grid, over (a strided subsample of) the AP's pairs on the whole floor; each region's model is
+/// grid (a coordinate search: gamma, then C, then epsilon), over (a strided subsample of) the
+/// AP's pairs on the whole floor; each region's model is
 /// then trained on its own pairs with those settings. A region with fewer than
 /// min_region_pairs pairs uses the AP's floor-wide model; an AP with fewer than min_pairs pairs on
 /// the whole floor uses the median difference of every AP's pairs (reported as kFloorMedian).

@@ -23,8 +23,9 @@ enum class Provenance : std::uint8_t {
   kRecoveredFromPrevious = 4,  ///< Abnormal, replaced by the previous database plus day shift.
   kResurveyed = 5,             ///< Abnormal, replaced by a re-survey with sojourn.
   kFilledWeak = 6,             ///< Lost on both bands, filled with kLostSignalDbm.
+  kPredictedByGp = 7,          ///< Abnormal with no previous value to take: the GP's prediction.
 };
-inline constexpr int kProvenanceCount = 7;
+inline constexpr int kProvenanceCount = 8;
 std::string_view ProvenanceName(Provenance provenance);
 std::optional<Provenance> ParseProvenance(std::string_view name);
 

@@ -1,0 +1,93 @@
+#pragma once
+/// \file
+/// AuF's signal recovery, stages (a) to (d), on one survey's fingerprint database:
+///  (a) lost-signal recovery (lost_recovery.hpp);
+///  (b) abnormal-signal detection per (region, AP, band) (abnormal_detection.hpp) on the cells that
+///      are not the weak fill;
+///  (c) abnormal-signal recovery: with a previous database (maintenance), each scan is matched to
+///      the nearest previous scan within match_radius_m and an abnormal cell takes the previous
+///      value plus the (AP, band) day shift, the median of today - previous over matched normal
+///      cells; otherwise (or unmatched) the final detection GP's prediction. Without a previous
+///      database the abnormal scans' locations form the resurvey list (first survey, §V-B);
+///  (d) the GP fingerprint map per (region, AP, band) at the map's grid points.
+///
+/// Rules (documented choices):
+///  - The map's GP re-runs ML-II on the recovered cells, warm-started from stage (b)'s final
+///    hyperparameters of the task, on at most map_max_fit_points cells: (b)'s hyperparameters
+///    were fitted with the outliers in, so their noise is too large for the map (peer data, 1000
+///    scans: map RMSE 0.73 / 0.93 dB against 0.81 / 0.99 reusing them). map_reoptimise = false
+///    reuses them (one factorisation per task).
+///  - Each region's map fit also takes the cells within border_margin_m of its grid points, so
+///    neighbouring regions' maps agree at their common border (0: the region's own cells only,
+///    as the peer does).
+///  - Tasks are independent; `threads` runs them in parallel with identical results.
+
+#include <optional>
+#include <vector>
+
+#include "auf/core/recovery/abnormal_detection.hpp"
+#include "auf/core/recovery/lost_recovery.hpp"
+#include "auf/core/types/access_point.hpp"
+#include "auf/core/types/fingerprint_database.hpp"
+#include "auf/core/types/fingerprint_map.hpp"
+
+namespace auf::recovery {
+
+struct SignalRecoveryInput {
+  FingerprintDatabase survey;                   ///< One location per scan.
+  std::vector<int> region_of_location;
+  ApTable aps;
+  std::optional<FingerprintDatabase> previous;  ///< The previous, recovered database (maintenance).
+  std::vector<Point2d> grid_m;                  ///< Map grid points...
+  std::vector<int> region_of_grid;              ///< ...and their regions.
+};
+
+struct SignalRecoveryParams {
+  LostRecoveryParams lost;
+  AbnormalDetectionParams abnormal;
+  double match_radius_m = 1.0;
+  bool map_reoptimise = true;
+  int map_max_fit_points = 300;  ///< With map_reoptimise: ML-II on at most this many cells (0 = all).
+  double border_margin_m = 1.6;
+  int min_map_readings = 8;      ///< Fewer: the cells' mean and variance + 4 dB^2 (none: -100 dBm, 25 dB^2).
+  int threads = 1;
+  void Validate() const;
+};
+
+struct DetectionTask {
+  int region = 0;
+  int ap = 0;
+  Band band = Band::k2G4;
+  int readings = 0;
+  AbnormalDetection detection;
+  double seconds = 0;
+};
+
+struct DayShift {
+  int ap = 0;
+  Band band = Band::k2G4;
+  double shift_db = 0;
+  int pairs = 0;
+};
+
+struct StageTimes {
+  double lost_s = 0, detect_s = 0, abnormal_recovery_s = 0, map_s = 0;  ///< Wall clock.
+  double recovery_s() const { return lost_s + detect_s + abnormal_recovery_s; }
+};
+
+struct SignalRecoveryResult {
+  FingerprintDatabase after_lost;              ///< After (a).
+  FingerprintDatabase recovered;               ///< After (c): the fingerprint database.
+  LostRecoveryReport lost;
+  std::vector<DetectionTask> detection;
+  std::vector<DayShift> shifts;                ///< With a previous database.
+  std::vector<std::size_t> resurvey_locations; ///< Without one: locations with an abnormal cell.
+  FingerprintMap map;
+  StageTimes times;
+};
+
+/// Runs stages (a)-(d). \throws InputError when the input's parts disagree in size,
+/// ConfigError for bad params.
+SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const SignalRecoveryParams& params);
+
+}  // namespace auf::recovery

@@ -1,0 +1,270 @@
+#include "auf/core/recovery/signal_recovery.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+
+#include "auf/core/error.hpp"
+#include "auf/core/statistics.hpp"
+#include "recovery/parallel.hpp"
+
+namespace auf::recovery {
+
+void SignalRecoveryParams::Validate() const {
+  lost.Validate();
+  abnormal.Validate();
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw ConfigError(std::string("SignalRecoveryParams.") + field + " = " + std::to_string(value) + ": " + rule);
+  };
+  require(match_radius_m > 0, "match_radius_m", match_radius_m, "must be > 0");
+  require(border_margin_m >= 0, "border_margin_m", border_margin_m, "must be >= 0");
+  require(min_map_readings >= 2, "min_map_readings", min_map_readings, "must be >= 2");
+  require(threads >= 1 && threads <= 64, "threads", threads, "must be in [1, 64]");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Points bucketed on a square grid for radius queries.
+class PointBuckets {
+ public:
+  PointBuckets(const std::vector<Point2d>& points, double cell_m) : points_(points), cell_(cell_m) {
+    for (std::size_t i = 0; i < points.size(); ++i) buckets_[Key(points[i])].push_back(i);
+  }
+  /// The nearest point within `radius_m` (<= the bucket size), or -1.
+  long Nearest(const Point2d& p, double radius_m) const {
+    const auto [cx, cy] = Key(p);
+    long best = -1;
+    double best_d2 = radius_m * radius_m;
+    for (long dx = -1; dx <= 1; ++dx) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = buckets_.find({cx + dx, cy + dy});
+        if (it == buckets_.end()) continue;
+        for (const std::size_t i : it->second) {
+          const double d2 = (points_[i] - p).squaredNorm();
+          if (d2 <= best_d2 && (best < 0 || d2 < best_d2 || static_cast<long>(i) < best)) {
+            best_d2 = d2;
+            best = static_cast<long>(i);
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::pair<long, long> Key(const Point2d& p) const {
+    return {static_cast<long>(std::floor(p.x() / cell_)), static_cast<long>(std::floor(p.y() / cell_))};
+  }
+  const std::vector<Point2d>& points_;
+  double cell_;
+  std::map<std::pair<long, long>, std::vector<std::size_t>> buckets_;
+};
+
+struct TaskKey {
+  int region;
+  int ap;
+  Band band;
+};
+
+bool Usable(const FingerprintDatabase& db, std::size_t i, std::size_t ap, Band band, double weak_dbm) {
+  const double v = db.rssi_dbm(i, ap, band);
+  return std::isfinite(v) && v > weak_dbm && db.provenance(i, ap, band) != Provenance::kLost;
+}
+
+}  // namespace
+
+SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const SignalRecoveryParams& params) {
+  params.Validate();
+  const FingerprintDatabase& survey = input.survey;
+  const std::size_t n = survey.location_count();
+  if (input.region_of_location.size() != n) {
+    throw InputError("<signal recovery>", 0, "regions", "= " + std::to_string(input.region_of_location.size()) +
+                                                            " for " + std::to_string(n) + " scans");
+  }
+  if (input.grid_m.size() != input.region_of_grid.size()) {
+    throw InputError("<signal recovery>", 0, "grid regions", "= " + std::to_string(input.region_of_grid.size()) +
+                                                                 " for " + std::to_string(input.grid_m.size()) + " points");
+  }
+  if (input.previous && input.previous->ap_count() != survey.ap_count()) {
+    throw InputError("<signal recovery>", 0, "previous database",
+                     "has " + std::to_string(input.previous->ap_count()) + " APs, today's " +
+                         std::to_string(survey.ap_count()));
+  }
+  const double weak = params.lost.both_lost_dbm;
+  SignalRecoveryResult result;
+
+  // (a) Lost signals.
+  auto start = Clock::now();
+  result.after_lost = survey;
+  result.lost = RecoverLostSignals(result.after_lost, input.region_of_location, input.aps, params.lost);
+  result.times.lost_s = Since(start);
+
+  // (b) Abnormal signals, per (region, AP, band).
+  start = Clock::now();
+  std::set<int> region_ids(input.region_of_location.begin(), input.region_of_location.end());
+  region_ids.insert(input.region_of_grid.begin(), input.region_of_grid.end());
+  std::vector<TaskKey> tasks;
+  for (const int region : region_ids) {
+    for (std::size_t a = 0; a < input.aps.size(); ++a) {
+      for (const Band band : kBands) {
+        if (input.aps[a].HasBand(band)) tasks.push_back({region, static_cast<int>(a), band});
+      }
+    }
+  }
+  std::vector<std::vector<std::size_t>> task_cells(tasks.size());
+  result.detection.resize(tasks.size());
+  detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
+    const auto task_start = Clock::now();
+    const TaskKey& key = tasks[t];
+    const auto ap = static_cast<std::size_t>(key.ap);
+    std::vector<Point2d> x;
+    std::vector<double> y;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (input.region_of_location[i] != key.region || !Usable(result.after_lost, i, ap, key.band, weak)) continue;
+      task_cells[t].push_back(i);
+      x.push_back(survey.locations_m()[i]);
+      y.push_back(result.after_lost.rssi_dbm(i, ap, key.band));
+    }
+    DetectionTask& out = result.detection[t];
+    out.region = key.region;
+    out.ap = key.ap;
+    out.band = key.band;
+    out.readings = static_cast<int>(y.size());
+    out.detection = DetectAbnormal(x, Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())),
+                                   params.abnormal);
+    out.seconds = Since(task_start);
+  });
+  result.recovered = result.after_lost;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    for (const std::size_t k : result.detection[t].detection.abnormal) {
+      const std::size_t i = task_cells[t][k];
+      result.recovered.Set(i, static_cast<std::size_t>(tasks[t].ap), tasks[t].band,
+                           result.recovered.rssi_dbm(i, static_cast<std::size_t>(tasks[t].ap), tasks[t].band),
+                           Provenance::kAbnormal);
+    }
+  }
+  result.times.detect_s = Since(start);
+
+  // (c) Abnormal recovery: from the previous database shifted by the day shift, else the GP.
+  start = Clock::now();
+  std::vector<long> match(n, -1);
+  if (input.previous) {
+    const PointBuckets buckets(input.previous->locations_m(), params.match_radius_m);
+    for (std::size_t i = 0; i < n; ++i) match[i] = buckets.Nearest(survey.locations_m()[i], params.match_radius_m);
+    for (std::size_t a = 0; a < input.aps.size(); ++a) {
+      for (const Band band : kBands) {
+        if (!input.aps[a].HasBand(band)) continue;
+        std::vector<double> differences;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (match[i] < 0 || result.recovered.provenance(i, a, band) == Provenance::kAbnormal) continue;
+          const double today = result.recovered.rssi_dbm(i, a, band);
+          const double before = input.previous->rssi_dbm(static_cast<std::size_t>(match[i]), a, band);
+          if (std::isfinite(today) && std::isfinite(before) && today > weak && before > weak) {
+            differences.push_back(today - before);
+          }
+        }
+        result.shifts.push_back({static_cast<int>(a), band, Median(differences), static_cast<int>(differences.size())});
+      }
+    }
+  }
+  auto shift_of = [&](std::size_t ap, Band band) {
+    for (const DayShift& s : result.shifts) {
+      if (s.ap == static_cast<int>(ap) && s.band == band) return s.shift_db;
+    }
+    return 0.0;
+  };
+  std::set<std::size_t> resurvey;
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const auto ap = static_cast<std::size_t>(tasks[t].ap);
+    const AbnormalDetection& d = result.detection[t].detection;
+    for (std::size_t k = 0; k < d.abnormal.size(); ++k) {
+      const std::size_t i = task_cells[t][d.abnormal[k]];
+      const double before = match[i] >= 0 ? input.previous->rssi_dbm(static_cast<std::size_t>(match[i]), ap, tasks[t].band)
+                                          : std::numeric_limits<double>::quiet_NaN();
+      if (std::isfinite(before) && before > weak) {
+        result.recovered.Set(i, ap, tasks[t].band, before + shift_of(ap, tasks[t].band), Provenance::kRecoveredFromPrevious);
+      } else {
+        result.recovered.Set(i, ap, tasks[t].band, std::max(weak, d.predicted_db[k]), Provenance::kPredictedByGp);
+      }
+      if (!input.previous) resurvey.insert(i);
+    }
+  }
+  result.resurvey_locations.assign(resurvey.begin(), resurvey.end());
+  result.times.abnormal_recovery_s = Since(start);
+
+  // (d) The GP map, per (region, AP, band), at the region's grid points.
+  start = Clock::now();
+  result.map = FingerprintMap(input.grid_m, input.region_of_grid, input.aps.size());
+  std::map<int, std::vector<std::size_t>> grid_of_region;
+  for (std::size_t g = 0; g < input.grid_m.size(); ++g) grid_of_region[input.region_of_grid[g]].push_back(g);
+  // Per region, the scans it fits: its own and those within the border margin of its grid points.
+  std::map<int, std::vector<std::size_t>> scans_of_region;
+  for (const auto& [region, points] : grid_of_region) {
+    std::vector<Point2d> grid_points;
+    for (const std::size_t g : points) grid_points.push_back(input.grid_m[g]);
+    const PointBuckets buckets(grid_points, std::max(params.border_margin_m, 0.1));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (input.region_of_location[i] == region ||
+          (params.border_margin_m > 0 && buckets.Nearest(survey.locations_m()[i], params.border_margin_m) >= 0)) {
+        scans_of_region[region].push_back(i);
+      }
+    }
+  }
+  detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
+    const TaskKey& key = tasks[t];
+    const auto grid_it = grid_of_region.find(key.region);
+    if (grid_it == grid_of_region.end()) return;
+    const auto ap = static_cast<std::size_t>(key.ap);
+    std::vector<Point2d> x;
+    std::vector<double> y;
+    for (const std::size_t i : scans_of_region[key.region]) {
+      const double v = result.recovered.rssi_dbm(i, ap, key.band);
+      if (std::isfinite(v) && v > weak) {
+        x.push_back(survey.locations_m()[i]);
+        y.push_back(v);
+      }
+    }
+    std::vector<Point2d> points;
+    for (const std::size_t g : grid_it->second) points.push_back(input.grid_m[g]);
+    Eigen::VectorXd mean, variance, reading;
+    if (static_cast<int>(y.size()) < params.min_map_readings) {
+      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
+      const double m = y.empty() ? weak : values.mean();
+      const double v = y.empty() ? 25.0 : (values.array() - m).square().mean() + 4.0;
+      mean = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), m);
+      reading = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), v);
+    } else {
+      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
+      const AbnormalDetection& d = result.detection[t].detection;
+      gp::FitParams fit = params.abnormal.fit;
+      std::optional<gp::GaussianProcess> model;
+      if (d.tested && !params.map_reoptimise) {
+        model = gp::GaussianProcess::WithHyperparameters(x, values, d.final_fit, fit);
+      } else {
+        if (d.tested) {
+          fit.initial = d.final_fit;
+          fit.restarts = 0;
+        }
+        fit.max_fit_points = params.map_max_fit_points;
+        model = gp::GaussianProcess::Fit(x, values, fit);
+      }
+      model->Predict(points, mean, variance, &reading);
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::size_t at = result.map.Offset(grid_it->second[k], ap, key.band);
+      result.map.mean_dbm[at] = std::max(weak, mean(static_cast<Eigen::Index>(k)));
+      result.map.variance_db2[at] = reading(static_cast<Eigen::Index>(k));
+    }
+  });
+  result.times.map_s = Since(start);
+  return result;
+}
+
+}  // namespace auf::recovery

@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// `auf recover-peer DATA_DIR --out OUT_DIR`: signal recovery and the GP map (stages a-d) on the
+/// scikit-learn peer's input files, with its output files, timings and, where the generator's
+/// truth is present, the same quality figures, so the two run side by side on the same data.
+
+#include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "auf/core/recovery/signal_recovery.hpp"
+
+namespace auf::gui {
+
+struct PeerRecoverRequest {
+  std::filesystem::path data_dir;          ///< scans.csv, floor.json, optional prev_scans.csv, truth*.csv.
+  std::optional<std::filesystem::path> out_dir;  ///< Outputs written here when set.
+  bool use_previous = true;                ///< Read prev_scans.csv when present.
+  recovery::SignalRecoveryParams params;
+};
+
+struct PeerRecoverResult {
+  recovery::SignalRecoveryResult recovery;
+  nlohmann::json timings;                  ///< Seconds per stage (wall) and the thread count.
+  std::optional<nlohmann::json> quality;   ///< With truth.csv and truth_grid.csv.
+};
+
+PeerRecoverResult RunPeerRecover(const PeerRecoverRequest& request);
+
+}  // namespace auf::gui

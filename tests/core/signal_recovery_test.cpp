@@ -1,0 +1,146 @@
+#include "auf/core/recovery/signal_recovery.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "auf/core/error.hpp"
+#include "auf/core/rng.hpp"
+
+namespace auf::recovery {
+namespace {
+
+// The peer generator's model in small: two dual-band APs on a 20 x 8 m floor split in two
+// regions, log-distance path loss plus a smooth shadowing field, 2 dB noise, random losses and
+// 4 % outliers of 10-25 dB; the previous day is the same field 3 dB weaker (the day shift).
+struct World {
+  SignalRecoveryInput input;
+  std::vector<std::array<double, 4>> clean;  // per scan: AP0 2.4, AP0 5, AP1 2.4, AP1 5
+  std::set<std::tuple<std::size_t, std::size_t, int>> outliers;
+};
+
+double Clean(const Point2d& p, int ap, Band band) {
+  const Point2d at = ap == 0 ? Point2d(4, 4) : Point2d(16, 4);
+  const double d = std::max(1.0, std::hypot((p - at).norm(), 2.0));
+  const double shadow = 3 * std::sin(p.x() / 2.2 + ap) * std::cos(p.y() / 1.8);
+  return band == Band::k2G4 ? -38 - 22 * std::log10(d) + shadow : -44 - 29 * std::log10(d) + 0.7 * shadow;
+}
+
+World MakeWorld(Rng& rng, bool with_previous) {
+  World w;
+  std::vector<Point2d> scans, previous;
+  for (int lane = 0; lane < 5; ++lane) {
+    for (int k = 0; k < 40; ++k) {
+      scans.emplace_back(0.25 + k * 0.5, 0.8 + lane * 1.6);
+      previous.emplace_back(0.25 + k * 0.5 + 0.1, 0.8 + lane * 1.6 - 0.1);
+    }
+  }
+  w.input.survey = FingerprintDatabase(scans, 2);
+  for (int a = 0; a < 2; ++a) {
+    AccessPoint ap;
+    ap.name = "AP" + std::to_string(a);
+    ap.bssid[0] = Bssid(0x100 + 2 * static_cast<std::uint64_t>(a));
+    ap.bssid[1] = Bssid(0x101 + 2 * static_cast<std::uint64_t>(a));
+    w.input.aps.Add(ap);
+  }
+  FingerprintDatabase before(previous, 2);
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    w.input.region_of_location.push_back(scans[i].x() < 10 ? 0 : 1);
+    std::array<double, 4> c{};
+    for (int a = 0; a < 2; ++a) {
+      for (const Band band : kBands) {
+        const double clean = Clean(scans[i], a, band);
+        c[static_cast<std::size_t>(2 * a + BandIndex(band))] = clean;
+        before.Set(i, static_cast<std::size_t>(a), band, std::round(Clean(previous[i], a, band) - 3 + rng.Normal(0, 2)),
+                   Provenance::kMeasured);
+        if (rng.Bernoulli(band == Band::k2G4 ? 0.10 : 0.15)) continue;  // lost
+        double v = std::round(clean + rng.Normal(0, 2));
+        if (rng.Bernoulli(0.04)) {
+          v += (rng.Bernoulli(0.5) ? 1 : -1) * rng.Uniform(10, 25);
+          w.outliers.insert({i, static_cast<std::size_t>(a), BandIndex(band)});
+        }
+        w.input.survey.Set(i, static_cast<std::size_t>(a), band, v, Provenance::kMeasured);
+      }
+    }
+    w.clean.push_back(c);
+  }
+  if (with_previous) w.input.previous = before;
+  for (int gx = 0; gx < 25; ++gx) {
+    for (int gy = 0; gy < 10; ++gy) {
+      w.input.grid_m.emplace_back(0.4 + gx * 0.8, 0.4 + gy * 0.8);
+      w.input.region_of_grid.push_back(w.input.grid_m.back().x() < 10 ? 0 : 1);
+    }
+  }
+  return w;
+}
+
+TEST(SignalRecovery, MaintenanceReplacesAbnormalCellsFromThePreviousDayShifted) {
+  Rng rng(1);
+  const World w = MakeWorld(rng, true);
+  const SignalRecoveryResult r = RecoverSignals(w.input, SignalRecoveryParams{});
+  EXPECT_EQ(r.detection.size(), 8u);  // 2 regions x 2 APs x 2 bands
+  EXPECT_TRUE(r.resurvey_locations.empty());
+  ASSERT_EQ(r.shifts.size(), 4u);
+  for (const DayShift& s : r.shifts) {
+    EXPECT_NEAR(s.shift_db, 3.0, 0.7) << "AP " << s.ap;  // today is 3 dB stronger than the previous day
+    EXPECT_GT(s.pairs, 100);
+  }
+  // Flags against the injected outliers, and the replaced values against the clean signal.
+  std::size_t flagged = 0, hits = 0;
+  double squared = 0;
+  for (std::size_t i = 0; i < w.clean.size(); ++i) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      for (const Band band : kBands) {
+        if (r.recovered.provenance(i, a, band) != Provenance::kRecoveredFromPrevious) continue;
+        ++flagged;
+        hits += w.outliers.count({i, a, BandIndex(band)});
+        const double e = r.recovered.rssi_dbm(i, a, band) - w.clean[i][2 * a + static_cast<std::size_t>(BandIndex(band))];
+        squared += e * e;
+      }
+    }
+  }
+  ASSERT_GT(flagged, 0u);
+  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(flagged), 0.8);
+  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(w.outliers.size()), 0.85);
+  EXPECT_LT(std::sqrt(squared / static_cast<double>(flagged)), 3.5);
+  // The map against the clean field.
+  double map_squared = 0;
+  for (std::size_t g = 0; g < w.input.grid_m.size(); ++g) {
+    const double e = r.map.mean(g, 0, Band::k2G4) - Clean(w.input.grid_m[g], 0, Band::k2G4);
+    map_squared += e * e;
+    EXPECT_GT(r.map.variance(g, 0, Band::k2G4), 0.5);
+  }
+  EXPECT_LT(std::sqrt(map_squared / static_cast<double>(w.input.grid_m.size())), 2.0);
+  EXPECT_GT(r.times.detect_s, 0.0);
+}
+
+TEST(SignalRecovery, FirstSurveyListsResurveyPointsAndThreadsChangeNothing) {
+  Rng rng(2);
+  const World w = MakeWorld(rng, false);
+  const SignalRecoveryResult one = RecoverSignals(w.input, SignalRecoveryParams{});
+  EXPECT_FALSE(one.resurvey_locations.empty());
+  EXPECT_GT(one.recovered.Count(Provenance::kPredictedByGp), 0u);
+  EXPECT_EQ(one.recovered.Count(Provenance::kRecoveredFromPrevious), 0u);
+  EXPECT_EQ(one.recovered.Count(Provenance::kLost), 0u);
+  SignalRecoveryParams two_threads;
+  two_threads.threads = 2;
+  const SignalRecoveryResult two = RecoverSignals(w.input, two_threads);
+  EXPECT_EQ(one.recovered, two.recovered);
+  EXPECT_EQ(one.map.mean_dbm, two.map.mean_dbm);
+  EXPECT_EQ(one.resurvey_locations, two.resurvey_locations);
+}
+
+TEST(SignalRecovery, BadInputIsNamed) {
+  Rng rng(3);
+  World w = MakeWorld(rng, false);
+  w.input.region_of_location.pop_back();
+  EXPECT_THROW(RecoverSignals(w.input, SignalRecoveryParams{}), InputError);
+  w = MakeWorld(rng, false);
+  SignalRecoveryParams bad;
+  bad.threads = 0;
+  EXPECT_THROW(RecoverSignals(w.input, bad), ConfigError);
+}
+
+}  // namespace
+}  // namespace auf::recovery

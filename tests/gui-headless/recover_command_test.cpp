@@ -1,0 +1,109 @@
+#include "auf/gui/recover_command.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/peer_csv.hpp"
+#include "auf/core/rng.hpp"
+#include "support/test_support.hpp"
+
+namespace auf::gui {
+namespace {
+
+double Clean(double x, double y, int ap, int band) {
+  const double d = std::max(1.0, std::hypot(x - (ap == 0 ? 3.0 : 13.0), y - 3.0, 2.0));
+  return (band == 0 ? -38 - 22 * std::log10(d) : -44 - 29 * std::log10(d)) + 2 * std::sin(x / 2 + ap);
+}
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", v);
+  return buffer;
+}
+
+// A 16 x 6 m floor in two regions with two dual-band APs, in the peer's file formats, with its
+// truth files: 4 % outliers, random losses, and a previous day 2 dB weaker.
+void WritePeerData(const std::filesystem::path& dir) {
+  Rng rng(5);
+  std::string scans = "scan_id,t,x,y,ap_id,rssi24,rssi5\n", previous = scans;
+  std::string truth = "set,scan_id,ap_id,x,y,clean24,clean5,meas24,meas5,lost24,lost5,outlier24,outlier5\n";
+  int id = 0;
+  for (int lane = 0; lane < 4; ++lane) {
+    for (int k = 0; k < 32; ++k, ++id) {
+      const double x = 0.25 + 0.5 * k, y = 0.75 + 1.5 * lane;
+      for (int ap = 0; ap < 2; ++ap) {
+        std::string value[2], outlier[2], lost[2];
+        for (int band = 0; band < 2; ++band) {
+          double v = std::round(Clean(x, y, ap, band) + rng.Normal(0, 2));
+          const bool is_lost = rng.Bernoulli(0.12);
+          const bool is_outlier = !is_lost && rng.Bernoulli(0.04);
+          const double offset = is_outlier ? (rng.Bernoulli(0.5) ? 15.0 : -15.0) : 0.0;
+          value[band] = is_lost ? "" : std::to_string(static_cast<int>(v + offset));
+          outlier[band] = Number(offset);
+          lost[band] = is_lost ? "1" : "0";
+        }
+        const std::string row = std::to_string(id) + "," + Number(id * 1.5) + "," + Number(x) + "," + Number(y) + "," +
+                                std::to_string(ap) + ",";
+        scans += row + value[0] + "," + value[1] + "\n";
+        previous += row + std::to_string(static_cast<int>(std::round(Clean(x, y, ap, 0) - 2))) + "," +
+                    std::to_string(static_cast<int>(std::round(Clean(x, y, ap, 1) - 2))) + "\n";
+        truth += "survey," + std::to_string(id) + "," + std::to_string(ap) + "," + Number(x) + "," + Number(y) + "," +
+                 Number(Clean(x, y, ap, 0)) + "," + Number(Clean(x, y, ap, 1)) + ",0,0," + lost[0] + "," + lost[1] + "," +
+                 outlier[0] + "," + outlier[1] + "\n";
+      }
+    }
+  }
+  std::string grid = "x,y,region,ap_id,clean24,clean5\n";
+  for (int j = 0; j < 7; ++j) {
+    for (int i = 0; i < 20; ++i) {
+      const double x = 0.4 + 0.8 * i, y = 0.4 + 0.8 * j;
+      for (int ap = 0; ap < 2; ++ap) {
+        grid += Number(x) + "," + Number(y) + "," + (x < 8 ? "0" : "1") + "," + std::to_string(ap) + "," +
+                Number(Clean(x, y, ap, 0)) + "," + Number(Clean(x, y, ap, 1)) + "\n";
+      }
+    }
+  }
+  test::WriteText(dir / "scans.csv", scans);
+  test::WriteText(dir / "prev_scans.csv", previous);
+  test::WriteText(dir / "truth.csv", truth);
+  test::WriteText(dir / "truth_grid.csv", grid);
+  test::WriteText(dir / "floor.json", R"({"width": 16.0, "height": 5.6, "obstacles": [], "regions": [2, 1], "grid_step": 0.8})");
+}
+
+TEST(RecoverPeer, RunsStagesAToDOnThePeersFilesAndScoresThem) {
+  test::TempDir data, out;
+  WritePeerData(data.path());
+  PeerRecoverRequest request;
+  request.data_dir = data.path();
+  request.out_dir = out.path() / "auf";
+  const PeerRecoverResult result = RunPeerRecover(request);
+  for (const char* file : {"stage_a_db.csv", "recovered_db.csv", "gp_map.csv", "timings.json", "quality.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out.path() / "auf" / file)) << file;
+  }
+  ASSERT_TRUE(result.quality);
+  const nlohmann::json& q = *result.quality;
+  EXPECT_LT(q["a_lost_recovery_final_db"]["all"]["rmse_vs_clean"].get<double>(), 3.5);
+  EXPECT_GT(q["b_detection_measured_cells"]["precision"].get<double>(), 0.8);
+  EXPECT_GT(q["b_detection_measured_cells"]["recall"].get<double>(), 0.8);
+  EXPECT_LT(q["d_map"]["24"]["rmse_vs_clean"].get<double>(), 2.0);
+  EXPECT_EQ(q["d_map"]["24"]["count"].get<int>(), 280);  // 140 grid points x 2 APs
+  EXPECT_EQ(result.timings["counts"]["scans"].get<int>(), 128);
+  EXPECT_GT(result.timings["counts"]["abnormal_prev"].get<int>(), 0);
+  // The recovered database reads back in the scans schema.
+  const PeerScans recovered = ReadPeerScans(out.path() / "auf" / "recovered_db.csv", true);
+  EXPECT_EQ(recovered.database.Count(Provenance::kLost), 0u);
+}
+
+TEST(RecoverPeer, MissingFloorIsAnIoError) {
+  test::TempDir data;
+  test::WriteText(data / "scans.csv", "scan_id,t,x,y,ap_id,rssi24,rssi5\n");
+  PeerRecoverRequest request;
+  request.data_dir = data.path();
+  EXPECT_THROW(RunPeerRecover(request), IoError);
+}
+
+}  // namespace
+}  // namespace auf::gui
