@@ -11,6 +11,7 @@
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/logging.hpp"
 #include "auf/core/version.hpp"
+#include "auf/gui/authors_command.hpp"
 #include "auf/gui/image_diff_command.hpp"
 #include "auf/gui/pipeline.hpp"
 #include "auf/gui/recover_command.hpp"
@@ -201,6 +202,14 @@ int main(int argc, char** argv) {
   recover_peer->add_flag("--fixed-svr", recover_fixed_svr, "SVR with the peer's C = 10, gamma = 0.05, epsilon = 0.5 (no CV)");
   recover_peer->add_flag("--no-prev", recover_no_prev, "Ignore prev_scans.csv (abnormal cells take the GP prediction)");
 
+  // auf recover-authors
+  auto* recover_authors = app.add_subcommand(
+      "recover-authors", "Signal recovery on an AuF authors' robot survey, compared with their outputs");
+  auf::gui::AuthorsComparisonRequest authors_request;
+  std::string authors_site, authors_ap_list;
+  recover_authors->add_option("site", authors_site, "Site folder (resurveyed/, fingerprint_map/, candidate.csv)")->required();
+  recover_authors->add_option("--ap-list", authors_ap_list, "AP.txt: the 2N BSSIDs in column order")->required();
+
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
   std::string info_run;
@@ -286,6 +295,10 @@ int main(int argc, char** argv) {
       const auto result = auf::gui::RunPeerRecover(recover_request);
       std::cout << result.timings.dump() << "\n";
       if (result.quality) std::cout << result.quality->dump() << "\n";
+    } else if (*recover_authors) {
+      authors_request.site_dir = authors_site;
+      authors_request.ap_list = authors_ap_list;
+      std::cout << auf::gui::CompareWithAuthors(authors_request).dump(1) << "\n";
     } else if (*info) {
       std::cout << auf::gui::DescribeRun(info_run);
     }

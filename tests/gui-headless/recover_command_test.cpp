@@ -1,4 +1,5 @@
 #include "auf/gui/recover_command.hpp"
+#include "auf/gui/authors_command.hpp"
 
 #include <gtest/gtest.h>
 
@@ -103,6 +104,35 @@ TEST(RecoverPeer, MissingFloorIsAnIoError) {
   PeerRecoverRequest request;
   request.data_dir = data.path();
   EXPECT_THROW(RunPeerRecover(request), IoError);
+}
+
+}  // namespace
+}  // namespace auf::gui
+
+namespace auf::gui {
+namespace {
+
+TEST(RecoverAuthors, RunsOnTheAuthorsSurveysAndComparesWithTheirOutputs) {
+  const auto shared = test::SharedDataDir();
+  if (!shared) GTEST_SKIP() << "../shared/data is absent";
+  const std::filesystem::path root = *shared / "wifi" / "auf_sldai_robot";
+  if (!std::filesystem::exists(root / "AP.txt")) GTEST_SKIP() << root << " is absent";
+  for (const char* site : {"3F_square", "3F_corridor"}) {
+    AuthorsComparisonRequest request;
+    request.site_dir = root / site;
+    request.ap_list = root / "AP.txt";
+    const nlohmann::json j = CompareWithAuthors(request);
+    SCOPED_TRACE(site);
+    EXPECT_GT(j["scans"].get<int>(), 80);
+    // Every reading the authors recovered from the other band, auf recovered too, within a few dB
+    // of their value (their SVR settings are not published).
+    const auto& lost = j["lost_recovery"];
+    EXPECT_EQ(lost["compared"].get<int>(), lost["authors"].get<int>());
+    EXPECT_LT(lost["rmse_vs_authors_db"].get<double>(), 5.0);
+    EXPECT_GT(j["abnormal"]["both"].get<int>(), 0);
+    EXPECT_EQ(j["map"]["per_ap"].size(), 38u);
+    EXPECT_LT(j["map"]["rmse_vs_authors_db"].get<double>(), 10.0);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,150 @@
+#include "auf/gui/authors_command.hpp"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "auf/core/error.hpp"
+#include "auf/core/io/scan_logs.hpp"
+#include "io_util.hpp"
+
+namespace auf::gui {
+
+namespace {
+
+// The authors' files in their wide form, read by auf's AuF-wide reader; a map file (x, y, then
+// the values) gets a zero time column first.
+ScanLog ReadWide(const std::filesystem::path& path, const std::vector<Bssid>& bssids, bool map_file) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path.string());
+  std::stringstream text;
+  if (map_file) {
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!line.empty()) text << "0," << line << "\n";
+    }
+  } else {
+    text << in.rdbuf();
+  }
+  return ParseAufWideCsv(text.str(), path.string(), bssids);
+}
+
+using ScanKey = std::tuple<long, long, long>;  // t, x, y in ms / mm
+ScanKey KeyOf(const Scan& s) {
+  return {std::lround(s.t_s * 1000), std::lround(s.pose_in_map.position_m.x() * 1000),
+          std::lround(s.pose_in_map.position_m.y() * 1000)};
+}
+
+std::optional<double> ValueOf(const Scan& scan, int ap, Band band) {
+  const Reading* r = scan.Find(ap, band);
+  return r ? r->rssi_dbm : std::nullopt;
+}
+
+}  // namespace
+
+nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
+  const std::vector<Bssid> bssids = ReadAufApList(request.ap_list);
+  const std::filesystem::path& site = request.site_dir;
+  const ScanLog survey = ReadWide(site / "resurveyed" / "survey0.csv", bssids, false);
+  const ScanLog outliers = ReadWide(site / "resurveyed" / "outlier0.csv", bssids, false);
+  const ScanLog recovered = ReadWide(site / "resurveyed" / "recover0.csv", bssids, false);
+  const ScanLog map = ReadWide(site / "fingerprint_map" / "recover0_mean.csv", bssids, true);
+  const std::size_t aps = survey.aps.size();
+
+  recovery::SignalRecoveryInput input;
+  std::vector<Point2d> locations;
+  for (const Scan& s : survey.scans) locations.push_back(s.pose_in_map.position_m);
+  input.survey = FingerprintDatabase(locations, aps);
+  for (std::size_t i = 0; i < survey.scans.size(); ++i) {
+    for (const Reading& r : survey.scans[i].readings) {
+      if (r.rssi_dbm) input.survey.Set(i, static_cast<std::size_t>(r.ap), r.band, *r.rssi_dbm, Provenance::kMeasured);
+    }
+  }
+  input.region_of_location.assign(locations.size(), 0);  // one site, one region (86-108 scans)
+  input.aps = survey.aps;
+  for (const Scan& s : map.scans) input.grid_m.push_back(s.pose_in_map.position_m);
+  input.region_of_grid.assign(input.grid_m.size(), 0);
+  const recovery::SignalRecoveryResult result = recovery::RecoverSignals(input, request.params);
+
+  std::map<ScanKey, std::size_t> index;
+  for (std::size_t i = 0; i < survey.scans.size(); ++i) index[KeyOf(survey.scans[i])] = i;
+  auto scan_of = [&](const Scan& s, const std::filesystem::path& file) {
+    const auto it = index.find(KeyOf(s));
+    if (it == index.end()) {
+      throw InputError(file.string(), 0, "t", "a scan at t = " + std::to_string(s.t_s) + " is not in survey0.csv");
+    }
+    return it->second;
+  };
+  // Abnormal flags: theirs are the non-zero cells of outlier0.csv.
+  std::map<std::tuple<std::size_t, std::size_t, int>, bool> theirs;
+  for (const Scan& s : outliers.scans) {
+    const std::size_t i = scan_of(s, site / "resurveyed" / "outlier0.csv");
+    for (const Reading& r : s.readings) {
+      if (r.rssi_dbm && *r.rssi_dbm != 0.0) theirs[{i, static_cast<std::size_t>(r.ap), BandIndex(r.band)}] = true;
+    }
+  }
+  std::size_t ours = 0, both = 0;
+  for (std::size_t i = 0; i < survey.scans.size(); ++i) {
+    for (std::size_t a = 0; a < aps; ++a) {
+      for (const Band band : kBands) {
+        const Provenance p = result.recovered.provenance(i, a, band);
+        if (p != Provenance::kPredictedByGp) continue;
+        ++ours;
+        both += theirs.count({i, a, BandIndex(band)});
+      }
+    }
+  }
+  // Recovered lost readings: theirs are the non-integer values of recover0.csv where survey0 lost.
+  double squared = 0;
+  std::size_t compared = 0, theirs_recovered = 0;
+  for (const Scan& s : recovered.scans) {
+    const std::size_t i = scan_of(s, site / "resurveyed" / "recover0.csv");
+    for (std::size_t a = 0; a < aps; ++a) {
+      for (const Band band : kBands) {
+        const auto value = ValueOf(s, static_cast<int>(a), band);
+        if (!value || std::abs(*value - std::round(*value)) < 1e-6) continue;
+        ++theirs_recovered;
+        if (result.after_lost.provenance(i, a, band) == Provenance::kRecoveredDualBand) {
+          const double e = result.after_lost.rssi_dbm(i, a, band) - *value;
+          squared += e * e;
+          ++compared;
+        }
+      }
+    }
+  }
+  // The GP map at their grid points, both floored at -90 dBm as their maps are.
+  nlohmann::json per_ap = nlohmann::json::array();
+  double map_squared = 0;
+  std::size_t map_count = 0;
+  for (std::size_t a = 0; a < aps; ++a) {
+    for (const Band band : kBands) {
+      double ap_squared = 0;
+      std::size_t n = 0;
+      for (std::size_t g = 0; g < map.scans.size(); ++g) {
+        const auto theirs_mean = ValueOf(map.scans[g], static_cast<int>(a), band);
+        const double their_value = std::max(-90.0, theirs_mean.value_or(-100.0));
+        const double our_value = std::max(-90.0, result.map.mean(g, a, band));
+        ap_squared += (our_value - their_value) * (our_value - their_value);
+        ++n;
+      }
+      map_squared += ap_squared;
+      map_count += n;
+      per_ap.push_back({{"ap", survey.aps[a].name}, {"band", std::string(BandName(band))},
+                        {"rmse_db", std::sqrt(ap_squared / static_cast<double>(std::max<std::size_t>(n, 1)))}});
+    }
+  }
+  return {{"site", site.filename().string()},
+          {"scans", survey.scans.size()},
+          {"abnormal", {{"auf", ours}, {"authors", theirs.size()}, {"both", both},
+                        {"auf_share_also_authors", ours ? static_cast<double>(both) / static_cast<double>(ours) : 0.0},
+                        {"authors_share_also_auf",
+                         theirs.empty() ? 0.0 : static_cast<double>(both) / static_cast<double>(theirs.size())}}},
+          {"lost_recovery", {{"auf", result.lost.recovered}, {"authors", theirs_recovered}, {"compared", compared},
+                             {"rmse_vs_authors_db", compared ? std::sqrt(squared / static_cast<double>(compared)) : 0.0}}},
+          {"map", {{"grid_points", map.scans.size()},
+                   {"rmse_vs_authors_db", map_count ? std::sqrt(map_squared / static_cast<double>(map_count)) : 0.0},
+                   {"per_ap", per_ap}}}};
+}
+
+}  // namespace auf::gui
