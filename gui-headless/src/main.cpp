@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   bool print_scenario = false;
   demo->add_option("--out", demo_out, "Run folder to write (replaced atomically)")->capture_default_str();
   demo->add_option("--seed", demo_seed, "Override the scenario seed");
+  auf::gui::ScenarioStages run_stages;
+  demo->add_flag("--recovery", run_stages.recovery,
+                 "Also survey the corridors and squares and run signal recovery (stages a-d) against the truth");
   demo->add_flag("--print-scenario", print_scenario,
                  "Print the default scenario YAML (a starting point for `auf run`) and exit");
 
@@ -61,6 +64,8 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML")->required();
   run->add_option("--out", run_out, "Run folder to write (replaced atomically)")->required();
   run->add_option("--seed", run_seed, "Override the scenario seed");
+  run->add_flag("--recovery", run_stages.recovery,
+                "Also survey the corridors and squares and run signal recovery (stages a-d) against the truth");
 
   // auf import
   auto* import = app.add_subcommand("import", "Import a real scan log into a run folder");
@@ -230,14 +235,14 @@ int main(int argc, char** argv) {
       if (demo_seed) params.seed = *demo_seed;
       log->info("default scenario '{}', seed {}, {} floors", params.name, params.seed,
                 params.floors.size());
-      const auto folder = auf::gui::RunScenario(params, demo_out, {}, HooksFor(bar));
+      const auto folder = auf::gui::RunScenario(params, demo_out, {}, HooksFor(bar), run_stages);
       bar.Finish();
       PrintFinished(folder);
     } else if (*run) {
       auf::ScenarioParams params = auf::LoadScenarioYaml(scenario_path);
       if (run_seed) params.seed = *run_seed;
       log->info("scenario '{}' from {}, seed {}", params.name, scenario_path, params.seed);
-      const auto folder = auf::gui::RunScenario(params, run_out, scenario_path, HooksFor(bar));
+      const auto folder = auf::gui::RunScenario(params, run_out, scenario_path, HooksFor(bar), run_stages);
       bar.Finish();
       PrintFinished(folder);
     } else if (*import) {

@@ -490,3 +490,37 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
 
 }  // namespace
 }  // namespace auf::gui
+
+namespace auf::gui {
+namespace {
+
+TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
+  TempDir dir;
+  ScenarioStages stages;
+  stages.radio_study = false;
+  stages.recovery = true;
+  RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "gen", {}, {}, stages);
+  const RunFolder run(dir / "gen");
+  for (const char* floor : {"A", "B"}) {
+    SCOPED_TRACE(floor);
+    const std::string r = std::string("recovery.") + floor;
+    EXPECT_GT(run.metrics.Get(r + ".survey_scans").value_or(0), 500);
+    EXPECT_GT(run.metrics.Get(r + ".lost_recovered").value_or(0), 100);
+    // Measured on the simulated world (issue 7 targets 3.5 dB, 0.85 and 0.9; not met yet): hold
+    // the present level so a regression shows.
+    EXPECT_LT(run.metrics.Get(r + ".lost_rmse_db").value_or(99), 5.5);
+    EXPECT_GT(run.metrics.Get(r + ".abnormal_precision").value_or(0), 0.4);
+    EXPECT_GT(run.metrics.Get(r + ".abnormal_recall").value_or(0), 0.5);
+    EXPECT_LT(run.metrics.Get(std::string("gpmap.") + floor + ".rmse_db").value_or(99), 4.5);
+    EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".recovery_s").value_or(0), 0.0);
+    EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".gpmap_s").value_or(0), 0.0);
+  }
+  // Off by default: a plain run has no recovery metrics.
+  ScenarioStages plain;
+  plain.radio_study = false;
+  RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "plain", {}, {}, plain);
+  EXPECT_FALSE(RunFolder(dir / "plain").metrics.Get("recovery.A.survey_scans"));
+}
+
+}  // namespace
+}  // namespace auf::gui

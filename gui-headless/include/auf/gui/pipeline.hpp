@@ -17,6 +17,10 @@ namespace auf::gui {
 /// Which stages a scenario run executes (later issues add survey, recovery, localization).
 struct ScenarioStages {
   bool radio_study = true;  ///< The paper's radio studies on the generated floors.
+  /// Signal recovery on the generated floors (an AuF survey of the corridors and squares, stages
+  /// a-d, scored against the radio world): opt-in until its quality on the simulated world meets
+  /// issue 7's targets (about 40 s more on the default scenario).
+  bool recovery = false;
   /// Imported run folders whose surveys are analysed beside the simulated ones (--from).
   std::vector<std::filesystem::path> real_runs;
 };
