@@ -171,7 +171,8 @@ RegionLabels SurveyArea(const RegionLabels& regions, const FloorPlan& plan) {
 /// Signal recovery on a generated floor (paper §IV-C, §V): the AuF survey of the survey area
 /// without sojourn on day 0, stages (a)-(d), scored against the radio world's truth; the
 /// recovery.*, gpmap.* and compute.* metrics.
-void RecoverFloor(Metrics& metrics, const std::string& name, const Floor& floor, const FloorInitialization& init, Rng rng) {
+void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor, const FloorInitialization& init, Rng rng) {
+  Metrics& metrics = writer.metrics();
   const RegionLabels area = SurveyArea(init.regions, floor.plan);
   const robot::CoveragePlan plan = robot::PlanCoverage(area, init.inflated, robot::CoveragePlannerParams{});
   if (plan.path.survey_waypoints.empty()) return;
@@ -256,6 +257,8 @@ void RecoverFloor(Metrics& metrics, const std::string& name, const Floor& floor,
   metrics.Set("gpmap." + name + ".grid_points", static_cast<double>(input.grid_m.size()));
   metrics.Set("compute." + name + ".recovery_s", result.times.recovery_s());
   metrics.Set("compute." + name + ".gpmap_s", result.times.map_s);
+  writer.RecordTiming("recovery." + name, result.times.recovery_s());
+  writer.RecordTiming("gpmap." + name, result.times.map_s);
 }
 
 /// Survey time and energy of a plan driven by AuF (without sojourn) and by the baseline (10 s
@@ -424,7 +427,7 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     SurveyTimeEnergy(metrics, spec.name, PlanFloor(writer, metrics, spec.name, initialization));
     if (stages.recovery && spec.layout != FloorLayout::kMap) {
       hooks.Report("recovery " + spec.name, (static_cast<double>(i) + 0.5) / params.floors.size());
-      RecoverFloor(metrics, spec.name, generated.back(), initialization, floor_rng.Fork("recovery"));
+      RecoverFloor(writer, spec.name, generated.back(), initialization, floor_rng.Fork("recovery"));
     }
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);
