@@ -3,6 +3,7 @@ add_library(auf_reports
   src/compare.cpp
   src/html.cpp
   src/initialization_figures.cpp
+  src/recovery_figures.cpp
   src/radio_figures.cpp
   src/image_diff_report.cpp
   src/report.cpp

@@ -26,6 +26,8 @@
 #include "auf/robot/motion/motion.hpp"
 #include "auf/robot/motion/survey_execution.hpp"
 #include "auf/core/recovery/signal_recovery.hpp"
+#include "auf/core/gp/gaussian_process.hpp"
+#include <limits>
 #include "auf/robot/radio/studies.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
 #include "auf/robot/world/ap_placement.hpp"
@@ -168,6 +170,86 @@ RegionLabels SurveyArea(const RegionLabels& regions, const FloorPlan& plan) {
   return area;
 }
 
+/// floors/NAME_recovery_maps.json: for the AP and band with the most abnormal readings, the GP
+/// maps at the grid points without recovery (measured readings only), after lost-signal recovery,
+/// and after abnormal recovery, with the survey points by kind (paper Figs. 9-10). The first two
+/// use the detection's hyperparameters of each region, so the panels differ by their data only.
+void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable& aps, const recovery::SignalRecoveryInput& input,
+                       const recovery::SignalRecoveryResult& result) {
+  std::map<std::pair<int, int>, std::size_t> flags;
+  for (const recovery::DetectionTask& t : result.detection) flags[{t.ap, BandIndex(t.band)}] += t.detection.abnormal.size();
+  std::pair<int, int> chosen{-1, 0};
+  std::size_t most = 0;
+  for (const auto& [key, count] : flags) {
+    if (count > most) {
+      most = count;
+      chosen = key;
+    }
+  }
+  if (chosen.first < 0) return;
+  const auto ap = static_cast<std::size_t>(chosen.first);
+  const Band band = chosen.second == 0 ? Band::k2G4 : Band::k5G;
+  const double weak = recovery::SignalRecoveryParams{}.lost.both_lost_dbm;
+  auto map_of = [&](const FingerprintDatabase& db, bool measured_only) {
+    std::vector<double> out(input.grid_m.size(), std::numeric_limits<double>::quiet_NaN());
+    for (const recovery::DetectionTask& t : result.detection) {
+      if (t.ap != chosen.first || t.band != band || !t.detection.tested) continue;
+      std::vector<Point2d> x;
+      std::vector<double> y;
+      for (std::size_t i = 0; i < db.location_count(); ++i) {
+        if (input.region_of_location[i] != t.region) continue;
+        const double v = db.rssi_dbm(i, ap, band);
+        if (!std::isfinite(v) || v <= weak || (measured_only && db.provenance(i, ap, band) != Provenance::kMeasured)) continue;
+        x.push_back(db.locations_m()[i]);
+        y.push_back(v);
+      }
+      if (x.size() < 2) continue;
+      std::vector<Point2d> points;
+      std::vector<std::size_t> index;
+      for (std::size_t g = 0; g < input.grid_m.size(); ++g) {
+        if (input.region_of_grid[g] == t.region) {
+          points.push_back(input.grid_m[g]);
+          index.push_back(g);
+        }
+      }
+      const gp::GaussianProcess gp = gp::GaussianProcess::WithHyperparameters(
+          x, Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())), t.detection.final_fit, gp::FitParams{});
+      Eigen::VectorXd mean, variance;
+      gp.Predict(points, mean, variance);
+      for (std::size_t k = 0; k < index.size(); ++k) out[index[k]] = std::max(weak, mean(static_cast<Eigen::Index>(k)));
+    }
+    return out;
+  };
+  std::vector<double> recovered(input.grid_m.size());
+  for (std::size_t g = 0; g < input.grid_m.size(); ++g) recovered[g] = result.map.mean(g, ap, band);
+  nlohmann::json points = {{"measured", nlohmann::json::array()}, {"lost_recovered", nlohmann::json::array()},
+                           {"abnormal", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < input.survey.location_count(); ++i) {
+    const Point2d& p = input.survey.locations_m()[i];
+    const nlohmann::json at = {p.x(), p.y()};
+    if (result.after_lost.provenance(i, ap, band) == Provenance::kRecoveredDualBand) points["lost_recovered"].push_back(at);
+    else if (input.survey.provenance(i, ap, band) == Provenance::kMeasured) points["measured"].push_back(at);
+    const Provenance final_provenance = result.recovered.provenance(i, ap, band);
+    if (final_provenance == Provenance::kPredictedByGp || final_provenance == Provenance::kRecoveredFromPrevious) {
+      points["abnormal"].push_back(at);
+    }
+  }
+  nlohmann::json grid = nlohmann::json::array();
+  for (const Point2d& g : input.grid_m) grid.push_back({g.x(), g.y()});
+  auto values = [](const std::vector<double>& v) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const double x : v) out.push_back(std::isfinite(x) ? nlohmann::json(std::round(x * 100) / 100) : nlohmann::json(nullptr));
+    return out;
+  };
+  const nlohmann::json doc = {
+      {"ap", aps[ap].name}, {"band", std::string(BandName(band))}, {"grid_m", grid},
+      {"maps", {{"without_recovery", values(map_of(input.survey, true))},
+                {"lost_recovery", values(map_of(result.after_lost, false))},
+                {"abnormal_recovery", values(recovered)}}},
+      {"points", points}};
+  WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_recovery_maps.json"), doc.dump() + "\n");
+}
+
 /// Signal recovery on a generated floor (paper §IV-C, §V): the AuF survey of the survey area
 /// without sojourn on day 0, stages (a)-(d), scored against the radio world's truth; the
 /// recovery.*, gpmap.* and compute.* metrics.
@@ -242,6 +324,7 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
       }
     }
   }
+  WriteRecoveryMaps(writer, name, floor.aps, input, result);
   const std::string r = "recovery." + name;
   metrics.Set(r + ".survey_scans", static_cast<double>(run.survey.scans.size()));
   metrics.Set(r + ".regions", static_cast<double>(plan.path.regions.size()));

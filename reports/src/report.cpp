@@ -49,9 +49,9 @@ constexpr FigureInfo kFigures[] = {
     {"band-difference", "lost-signal", "Band difference RSSI(2.4) − RSSI(5) along the corridor (paper Fig. 5b).", "the radio study"},
     {"band-difference-fit", "lost-signal", "Gaussian fit of the band difference for two APs (paper Fig. 6).", "the radio study"},
     {"table-radio-statistics", "lost-signal", "Dual-band statistics of the simulated floor survey beside imported real surveys, computed by the same rules: pooled correlation of the two bands, the probability that one band is lost while the other is heard, and the band difference.", "the radio study"},
-    {"gpmap-lost-recovery", "lost-signal", "GP maps without sojourn, with lost-signal recovery and of the baseline, with measured / lost / recovered points (paper Fig. 9).", "signal recovery"},
+    {"gpmap-lost-recovery", "lost-signal", "GP maps of one AP from the survey without sojourn: measured readings only, and with lost-signal recovery, with the measured and recovered points (paper Fig. 9).", "signal recovery"},
     {"day-shift", "abnormal-signal", "The same path surveyed three days apart (paper Fig. 8).", "the radio study"},
-    {"gpmap-abnormal-recovery", "abnormal-signal", "GP maps before and after abnormal-signal recovery, with abnormal and resurveyed points (paper Fig. 10).", "signal recovery"},
+    {"gpmap-abnormal-recovery", "abnormal-signal", "GP maps before and after abnormal-signal recovery, with the abnormal points (paper Fig. 10).", "signal recovery"},
     {"gpmap-3d", "fingerprint-map", "GP mean of one AP as a lit height field over the floor map.", "the GP fingerprint map"},
     {"cdf-lost-recovery", "localization", "Error CDFs without sojourn vs with lost-signal recovery (paper Fig. 11).", "localization"},
     {"cdf-abnormal-recovery", "localization", "Error CDFs without vs with abnormal-signal recovery (paper Fig. 12).", "localization"},
@@ -224,6 +224,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   }
   detail::AddInitializationFigures(run, floors, sink);
   detail::AddPlanFigures(run, floors, sink);
+  detail::AddRecoveryFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {

@@ -45,6 +45,9 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 /// The initialization figures (map, inflation, free-space image, zones, regions) from floors/.
 void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 
+/// The signal-recovery GP maps (paper Figs. 9-10) from floors/NAME_recovery_maps.json.
+void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
+
 /// The survey-plan figures (region axes, survey grid, survey path) from floors/NAME_plan.json.
 void AddPlanFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 

@@ -1,0 +1,103 @@
+// The signal-recovery figures (paper Figs. 9-10) from floors/NAME_recovery_maps.json.
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "auf/core/error.hpp"
+#include "auf/render/map_view.hpp"
+#include "report_parts.hpp"
+
+namespace auf::reports::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A raster of grid-point values: each 0.2 m cell takes its nearest grid point within 0.6 m.
+ScalarField Rasterise(const OccupancyGrid& map, const nlohmann::json& grid, const nlohmann::json& values) {
+  const double cell = 0.2, reach = 0.6;
+  ScalarField field;
+  field.geometry = GridGeometry{static_cast<int>(std::ceil(map.width_m() / cell)), static_cast<int>(std::ceil(map.height_m() / cell)),
+                                cell, map.origin().position_m};
+  field.values.assign(field.geometry.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> best(field.geometry.size(), std::numeric_limits<double>::infinity());
+  const int r = static_cast<int>(std::ceil(reach / cell));
+  for (std::size_t g = 0; g < grid.size() && g < values.size(); ++g) {
+    if (!values[g].is_number()) continue;
+    const Point2d p(grid[g][0].get<double>(), grid[g][1].get<double>());
+    const auto centre = field.geometry.CellAt(p);
+    if (!centre) continue;
+    for (int dr = -r; dr <= r; ++dr) {
+      for (int dc = -r; dc <= r; ++dc) {
+        const CellIndex c{centre->col + dc, centre->row + dr};
+        if (!field.geometry.Contains(c)) continue;
+        const double d = (field.geometry.CellCenter(c) - p).norm();
+        const std::size_t at = field.geometry.Offset(c);
+        if (d <= reach && d < best[at]) {
+          best[at] = d;
+          field.values[at] = values[g].get<double>();
+        }
+      }
+    }
+  }
+  return field;
+}
+
+render::MapPoints Points(const nlohmann::json& list, const std::string& label, render::Rgba color, double size_px,
+                         render::Marker marker = render::Marker::kCircle) {
+  render::MapPoints points;
+  points.label = label;
+  points.color = color;
+  points.size_px = size_px;
+  points.marker = marker;
+  for (const auto& p : list) points.points_m.emplace_back(p[0].get<double>(), p[1].get<double>());
+  return points;
+}
+
+}  // namespace
+
+void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink) {
+  std::vector<Panel> lost, abnormal;
+  for (const StoredFloor& floor : floors) {
+    const fs::path file = run.dir / "floors" / (floor.name + "_recovery_maps.json");
+    if (floor.map.empty() || !fs::exists(file)) continue;
+    const nlohmann::json doc = ReadJsonFile(file);
+    const std::string which = doc.value("ap", "?") + " " + doc.value("band", "?") + " GHz";
+    const nlohmann::json& grid = doc["grid_m"];
+    const nlohmann::json& points = doc["points"];
+    auto panel = [&](const std::string& map_key, const std::string& title, std::vector<render::MapPoints> marks,
+                     const std::string& stem) {
+      const ScalarField field = Rasterise(floor.map, grid, doc["maps"][map_key]);
+      render::MapViewSpec spec;
+      spec.title = floor.name + " " + which + ": " + title;
+      spec.map = &floor.map;
+      spec.width_px = 640;
+      spec.field = render::MapField{&field};
+      spec.points = std::move(marks);
+      return Panel{floor.name + " " + title, stem + "-" + floor.name, render::RenderMapView(spec), std::nullopt};
+    };
+    const render::Rgba blue{0, 114, 178, 255}, green{0, 158, 115, 255}, vermilion{213, 94, 0, 255};
+    lost.push_back(panel("without_recovery", "measured only",
+                         {Points(points["measured"], "measured", blue, 1.2)}, "gpmap-no-recovery"));
+    lost.push_back(panel("lost_recovery", "lost recovered",
+                         {Points(points["lost_recovered"], "recovered (other band)", green, 1.6)}, "gpmap-lost-recovery"));
+    abnormal.push_back(panel("lost_recovery", "before abnormal recovery",
+                             {Points(points["abnormal"], "abnormal (flagged)", vermilion, 3.0)},
+                             "gpmap-before-abnormal"));
+    abnormal.push_back(panel("abnormal_recovery", "after abnormal recovery",
+                             {Points(points["abnormal"], "abnormal, replaced", vermilion, 3.0)},
+                             "gpmap-after-abnormal"));
+  }
+  if (!lost.empty()) {
+    sink.Add("gpmap-lost-recovery", lost,
+             "Simulated AuF survey of the corridors and squares, day 0, for the AP and band with the most abnormal "
+             "readings. The baseline (sojourn) map is not computed yet.");
+  }
+  if (!abnormal.empty()) {
+    sink.Add("gpmap-abnormal-recovery", abnormal,
+             "First survey: abnormal readings take the GP's prediction until the resurvey (listed, not yet driven).");
+  }
+}
+
+}  // namespace auf::reports::detail
