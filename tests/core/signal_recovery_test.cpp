@@ -131,6 +131,22 @@ TEST(SignalRecovery, FirstSurveyListsResurveyPointsAndThreadsChangeNothing) {
   EXPECT_EQ(one.resurvey_locations, two.resurvey_locations);
 }
 
+TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {
+  Rng rng(4);
+  World w = MakeWorld(rng, false);
+  // A room whose grid the survey never reached, mapped by parallel tasks.
+  w.input.grid_m.emplace_back(25, 4);
+  w.input.region_of_grid.push_back(7);
+  SignalRecoveryParams params;
+  params.threads = 2;
+  params.border_margin_m = 0;
+  const SignalRecoveryResult r = RecoverSignals(w.input, params);
+  const std::size_t g = w.input.grid_m.size() - 1;
+  EXPECT_EQ(r.map.mean(g, 0, Band::k2G4), kLostSignalDbm);
+  EXPECT_EQ(r.map.variance(g, 0, Band::k2G4), 25.0);
+  EXPECT_EQ(r.detection.size(), 12u);  // 3 regions x 2 APs x 2 bands
+}
+
 TEST(SignalRecovery, BadInputIsNamed) {
   Rng rng(3);
   World w = MakeWorld(rng, false);

@@ -224,7 +224,11 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
     const auto ap = static_cast<std::size_t>(key.ap);
     std::vector<Point2d> x;
     std::vector<double> y;
-    for (const std::size_t i : scans_of_region[key.region]) {
+    // find(), not operator[]: tasks run in parallel, and a region with grid points but no scans
+    // has no entry to insert into.
+    static const std::vector<std::size_t> kNoScans;
+    const auto scans_it = scans_of_region.find(key.region);
+    for (const std::size_t i : scans_it == scans_of_region.end() ? kNoScans : scans_it->second) {
       const double v = result.recovered.rssi_dbm(i, ap, key.band);
       if (std::isfinite(v) && v > weak) {
         x.push_back(survey.locations_m()[i]);
