@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "auf/core/error.hpp"
+#include "auf/render/height_field.hpp"
 #include "auf/render/map_view.hpp"
 #include "report_parts.hpp"
 
@@ -14,9 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A raster of grid-point values: each 0.2 m cell takes its nearest grid point within 0.6 m.
-ScalarField Rasterise(const OccupancyGrid& map, const nlohmann::json& grid, const nlohmann::json& values) {
-  const double cell = 0.2, reach = 0.6;
+// A raster of grid-point values: each cell (0.2 m by default) takes its nearest grid point
+// within 0.6 m.
+ScalarField Rasterise(const OccupancyGrid& map, const nlohmann::json& grid, const nlohmann::json& values, double cell = 0.2) {
+  const double reach = 0.6;
   ScalarField field;
   field.geometry = GridGeometry{static_cast<int>(std::ceil(map.width_m() / cell)), static_cast<int>(std::ceil(map.height_m() / cell)),
                                 cell, map.origin().position_m};
@@ -58,7 +60,7 @@ render::MapPoints Points(const nlohmann::json& list, const std::string& label, r
 }  // namespace
 
 void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink) {
-  std::vector<Panel> lost, abnormal;
+  std::vector<Panel> lost, abnormal, three_d;
   for (const StoredFloor& floor : floors) {
     const fs::path file = run.dir / "floors" / (floor.name + "_recovery_maps.json");
     if (floor.map.empty() || !fs::exists(file)) continue;
@@ -88,12 +90,22 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     abnormal.push_back(panel("abnormal_recovery", "after abnormal recovery",
                              {Points(points["abnormal"], "abnormal, replaced", vermilion, 3.0)},
                              "gpmap-after-abnormal"));
+    // The final map as a lit height field over the floor (OSMesa).
+    const ScalarField height = Rasterise(floor.map, grid, doc["maps"]["abnormal_recovery"], 0.4);
+    render::HeightFieldSpec spec3d;
+    spec3d.title = floor.name + " " + which + ": GP mean after recovery";
+    spec3d.height = &height;
+    spec3d.floor_map = &floor.map;
+    spec3d.width_px = 760;
+    spec3d.height_px = 540;
+    three_d.push_back({floor.name + " GP map 3-D", "gpmap-3d-" + floor.name, render::RenderHeightField(spec3d), std::nullopt});
   }
   if (!lost.empty()) {
     sink.Add("gpmap-lost-recovery", lost,
              "Simulated AuF survey of the corridors and squares, day 0, for the AP and band with the most abnormal "
              "readings. The baseline (sojourn) map is not computed yet.");
   }
+  if (!three_d.empty()) sink.Add("gpmap-3d", three_d);
   if (!abnormal.empty()) {
     sink.Add("gpmap-abnormal-recovery", abnormal,
              "First survey: abnormal readings take the GP's prediction until the resurvey (listed, not yet driven).");

@@ -515,11 +515,13 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
     EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".recovery_s").value_or(0), 0.0);
     EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".gpmap_s").value_or(0), 0.0);
   }
-  // The GP maps before and after recovery are drawn (paper Figs. 9-10), one pair per floor.
+  // The GP maps before and after recovery are drawn (paper Figs. 9-10), one pair per floor, and
+  // the final map in 3-D.
   const std::string html = ReadText(dir / "gen" / "report.html");
   EXPECT_NE(html.find("<figure id=\"fig-gpmap-lost-recovery\""), std::string::npos);
   EXPECT_NE(html.find("<figure id=\"fig-gpmap-abnormal-recovery\""), std::string::npos);
-  for (const char* png : {"gpmap-no-recovery-A.png", "gpmap-lost-recovery-B.png", "gpmap-after-abnormal-A.png"}) {
+  EXPECT_NE(html.find("<figure id=\"fig-gpmap-3d\""), std::string::npos);
+  for (const char* png : {"gpmap-no-recovery-A.png", "gpmap-lost-recovery-B.png", "gpmap-after-abnormal-A.png", "gpmap-3d-B.png"}) {
     EXPECT_TRUE(fs::exists(dir / "gen" / "figures" / png)) << png;
   }
   // Off by default: a plain run has no recovery metrics.
