@@ -16,18 +16,16 @@ namespace {
 // The authors' files in their wide form, read by auf's AuF-wide reader; a map file (x, y, then
 // the values) gets a zero time column first.
 ScanLog ReadWide(const std::filesystem::path& path, const std::vector<Bssid>& bssids, bool map_file) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot read " + path.string());
-  std::stringstream text;
+  std::string text = ReadBinaryFile(path);
   if (map_file) {
-    std::string line;
+    std::istringstream in(text);
+    std::string prefixed, line;
     while (std::getline(in, line)) {
-      if (!line.empty()) text << "0," << line << "\n";
+      if (!line.empty()) prefixed += "0," + line + "\n";
     }
-  } else {
-    text << in.rdbuf();
+    text = std::move(prefixed);
   }
-  return ParseAufWideCsv(text.str(), path.string(), bssids);
+  return ParseAufWideCsv(std::move(text), path.string(), bssids);
 }
 
 using ScanKey = std::tuple<long, long, long>;  // t, x, y in ms / mm

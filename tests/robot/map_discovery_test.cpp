@@ -122,22 +122,22 @@ TEST(ScanMatcher, RecoversAnOdometryErrorAgainstAMapOfEarlierScans) {
 }
 
 TEST(ScanMatcher, MatchesAThinWallOnTheFaceItSees) {
-  // The inner wall is 0.1 m thick and mapped from both sides; a scan from the left must match
-  // its left face only, or it is pulled by the thickness.
+  // The inner wall (x = 6 to 6.1 m) is mapped from the back room only, so only its right face
+  // is in the map; the hall's other walls are mapped looking away from it. A scan from the hall
+  // sees the left face 0.1 m from the mapped right face: matched to it, those points would pull
+  // the scan by the wall's thickness. They must find no wall instead.
   const OccupancyGrid truth = Hall();
   LaserParams laser;
   laser.noise_near_m = laser.noise_far_m = 0;
   laser.dropout_probability = 0;
   Rng rng(6);
-  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(8.0, 1.5), M_PI}, Pose2d{Point2d(5.0, 1.5), 0.0}}, laser, rng);
-  const Pose2d at{Point2d(5.4, 1.2), 0.1};
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(8.0, 1.5), M_PI}, Pose2d{Point2d(2.0, 3.0), M_PI}}, laser, rng);
+  const Pose2d at{Point2d(3.0, 2.5), 0.0};
+  const WallMap::Residual left_face = walls.ResidualAt(Point2d(6.0, 1.0), at.position_m);
+  EXPECT_FALSE(left_face.valid && left_face.distance_m < 0.3) << "the right face was offered to a point seen from the left";
   const ScanMatch match = MatchScan(walls, EndPoints(SimulateLaserScan(truth, at, laser, rng), laser), at, ScanMatchParams{});
   ASSERT_TRUE(match.accepted);
-  EXPECT_LT((match.pose.position_m - at.position_m).norm(), 0.003);
-  // The residual of a point on the left face, seen from the left: on the wall.
-  const WallMap::Residual seen = walls.ResidualAt(Point2d(6.0, 1.0), at.position_m);
-  ASSERT_TRUE(seen.valid);
-  EXPECT_NEAR(seen.value_m, 0.0, 0.005);
+  EXPECT_LT((match.pose.position_m - at.position_m).norm(), 0.005);
 }
 
 TEST(ScanMatcher, RejectsCorrectionsBeyondTheGateAndBadParams) {

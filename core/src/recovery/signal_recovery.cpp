@@ -48,7 +48,8 @@ class PointBuckets {
         if (it == buckets_.end()) continue;
         for (const std::size_t i : it->second) {
           const double d2 = (points_[i] - p).squaredNorm();
-          if (d2 <= best_d2 && (best < 0 || d2 < best_d2 || static_cast<long>(i) < best)) {
+          // Nearest first, the lower index on a tie (buckets are visited in no particular order).
+          if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || static_cast<long>(i) < best))) {
             best_d2 = d2;
             best = static_cast<long>(i);
           }
