@@ -186,8 +186,9 @@ int main(int argc, char** argv) {
   recover_peer->add_option("--out", recover_out, "Folder for stage_a_db.csv, recovered_db.csv, gp_map.csv, timings.json, quality.json");
   recover_peer->add_option("--threads", recover_request.params.threads, "Worker threads over (region, AP, band) tasks")
       ->capture_default_str();
-  recover_peer->add_option("--refit", recover_refit, "After each removal: fixed (hyperparameters kept) or reoptimise")
-      ->check(CLI::IsMember({"fixed", "reoptimise"}))
+  recover_peer->add_option("--refit", recover_refit,
+                           "Hyperparameters: fixed (the first fit), once (refitted once on the inliers) or reoptimise (after every removal)")
+      ->check(CLI::IsMember({"fixed", "once", "reoptimise"}))
       ->capture_default_str();
   recover_peer->add_option("--border-margin", recover_request.params.border_margin_m,
                            "Metres of neighbouring scans each region's map fit also takes (0: the peer's rule)")
@@ -293,8 +294,9 @@ int main(int argc, char** argv) {
       recover_request.data_dir = recover_dir;
       if (!recover_out.empty()) recover_request.out_dir = recover_out;
       recover_request.use_previous = !recover_no_prev;
-      recover_request.params.abnormal.refit =
-          recover_refit == "fixed" ? auf::recovery::RefitRule::kFixed : auf::recovery::RefitRule::kReoptimise;
+      recover_request.params.abnormal.refit = recover_refit == "fixed"    ? auf::recovery::RefitRule::kFixed
+                                              : recover_refit == "once"     ? auf::recovery::RefitRule::kOnceOnInliers
+                                                                            : auf::recovery::RefitRule::kReoptimise;
       recover_request.params.lost.cross_validate = !recover_fixed_svr;
       recover_request.params.map_reoptimise = !recover_map_reuse;
       const auto result = auf::gui::RunPeerRecover(recover_request);

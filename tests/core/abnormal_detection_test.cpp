@@ -45,6 +45,25 @@ Quality Score(const AbnormalDetection& d, const std::set<std::size_t>& truth) {
           truth.empty() ? 1.0 : static_cast<double>(hits) / static_cast<double>(truth.size())};
 }
 
+// The predictions at the removed readings equal a fresh GP's with the final hyperparameters on
+// the readings kept.
+void ExpectPredictionsOfAFreshPosterior(const Readings& r, const AbnormalDetection& d, double tolerance_db) {
+  std::vector<Point2d> kept_x;
+  std::vector<double> kept_y;
+  const std::set<std::size_t> removed(d.abnormal.begin(), d.abnormal.end());
+  for (std::size_t i = 0; i < r.x.size(); ++i) {
+    if (removed.count(i)) continue;
+    kept_x.push_back(r.x[i]);
+    kept_y.push_back(r.y(static_cast<Eigen::Index>(i)));
+  }
+  const gp::GaussianProcess fresh = gp::GaussianProcess::WithHyperparameters(
+      kept_x, Eigen::Map<const Eigen::VectorXd>(kept_y.data(), static_cast<Eigen::Index>(kept_y.size())), d.final_fit,
+      gp::FitParams{});
+  for (std::size_t k = 0; k < d.abnormal.size(); ++k) {
+    EXPECT_NEAR(d.predicted_db[k], fresh.Predict(r.x[d.abnormal[k]]).mean_db, tolerance_db);
+  }
+}
+
 TEST(AbnormalDetection, FindsInjectedOutliersWithFixedHyperparameters) {
   Rng rng(3);
   const Readings r = Simulate(300, 0.05, rng);
@@ -69,21 +88,7 @@ TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {
   const Readings r = Simulate(120, 0.08, rng);
   const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
   ASSERT_FALSE(d.abnormal.empty());
-  // The same hyperparameters on the kept readings, factorised from scratch.
-  std::vector<Point2d> kept_x;
-  std::vector<double> kept_y;
-  const std::set<std::size_t> removed(d.abnormal.begin(), d.abnormal.end());
-  for (std::size_t i = 0; i < r.x.size(); ++i) {
-    if (removed.count(i)) continue;
-    kept_x.push_back(r.x[i]);
-    kept_y.push_back(r.y(static_cast<Eigen::Index>(i)));
-  }
-  const gp::GaussianProcess fresh = gp::GaussianProcess::WithHyperparameters(
-      kept_x, Eigen::Map<const Eigen::VectorXd>(kept_y.data(), static_cast<Eigen::Index>(kept_y.size())), d.final_fit,
-      gp::FitParams{});
-  for (std::size_t k = 0; k < d.abnormal.size(); ++k) {
-    EXPECT_NEAR(d.predicted_db[k], fresh.Predict(r.x[d.abnormal[k]]).mean_db, 1e-7);
-  }
+  ExpectPredictionsOfAFreshPosterior(r, d, 1e-7);
 }
 
 TEST(AbnormalDetection, ReoptimisingAfterEveryRemovalPeelsNormalReadings) {
@@ -97,6 +102,22 @@ TEST(AbnormalDetection, ReoptimisingAfterEveryRemovalPeelsNormalReadings) {
   EXPECT_LT(peeled.final_fit.noise_sigma_db, fixed.final_fit.noise_sigma_db);
   EXPECT_GE(peeled.abnormal.size(), fixed.abnormal.size());
   EXPECT_LE(Score(peeled, r.outliers).precision, Score(fixed, r.outliers).precision);
+}
+
+// One refit on the inliers: two fits, a smaller noise than the first fit's, and removals after
+// the refit still update the posterior exactly.
+TEST(AbnormalDetection, RefittingOnceOnTheInliersKeepsTheRemovalUpdateExact) {
+  Rng rng(7);
+  const Readings r = Simulate(200, 0.06, rng);
+  AbnormalDetectionParams once;
+  once.refit = RefitRule::kOnceOnInliers;
+  const AbnormalDetection fixed = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, once);
+  EXPECT_EQ(d.fits, 2);
+  EXPECT_LT(d.final_fit.noise_sigma_db, d.first_fit.noise_sigma_db);
+  EXPECT_GT(d.abnormal.size(), fixed.abnormal.size());
+  EXPECT_GE(Score(d, r.outliers).recall, Score(fixed, r.outliers).recall);
+  ExpectPredictionsOfAFreshPosterior(r, d, 1e-6);
 }
 
 TEST(AbnormalDetection, CleanDataKeepsAlmostEverything) {

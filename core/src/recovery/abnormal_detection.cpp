@@ -78,6 +78,26 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     }
     alpha.noalias() = P.selfadjointView<Eigen::Lower>() * r;
   };
+  // ML-II on the readings kept (warm-started), then P = K^-1 over them, zeros elsewhere.
+  auto refit_on_kept = [&]() {
+    collect_kept();
+    gp::FitParams warm = params.fit;
+    warm.initial = hyper;
+    warm.restarts = 0;
+    hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;
+    ++out.fits;
+    const Eigen::MatrixXd inverse = InverseKernel(kept_x, hyper);
+    P.setZero();
+    std::vector<Eigen::Index> at;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (kept[i]) at.push_back(static_cast<Eigen::Index>(i));
+    }
+    for (std::size_t c = 0; c < at.size(); ++c) {
+      for (std::size_t r = 0; r < at.size(); ++r) {
+        P(at[r], at[c]) = inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+      }
+    }
+  };
   update_posterior();
   while (true) {
     // At a training point: y - mu* = sigma_n^2 alpha, Sigma* = 2 sigma_n^2 - sigma_n^4 P_ii.
@@ -94,7 +114,12 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
         worst = i;
       }
     }
-    if (worst_r <= params.threshold) break;
+    if (worst_r <= params.threshold) {
+      if (params.refit != RefitRule::kOnceOnInliers || out.fits > 1 || out.abnormal.empty()) break;
+      refit_on_kept();
+      update_posterior();
+      continue;
+    }
     if (out.abnormal.size() >= cap || kept_count <= static_cast<std::size_t>(params.min_readings)) {
       out.cap_hit = true;
       break;
@@ -103,7 +128,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     out.residuals.push_back(worst_r);
     kept[worst] = false;
     --kept_count;
-    if (params.refit == RefitRule::kFixed) {
+    if (params.refit != RefitRule::kReoptimise) {
       // The Schur complement: O(n^2), and row and column `worst` become zero.
       const auto j = static_cast<Eigen::Index>(worst);
       const Eigen::VectorXd p = P.col(j);
@@ -111,23 +136,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
       P.row(j).setZero();
       P.col(j).setZero();
     } else {
-      collect_kept();
-      gp::FitParams warm = params.fit;
-      warm.initial = hyper;
-      warm.restarts = 0;
-      hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;
-      ++out.fits;
-      const Eigen::MatrixXd inverse = InverseKernel(kept_x, hyper);
-      P.setZero();
-      std::vector<Eigen::Index> at;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (kept[i]) at.push_back(static_cast<Eigen::Index>(i));
-      }
-      for (std::size_t c = 0; c < at.size(); ++c) {
-        for (std::size_t r = 0; r < at.size(); ++r) {
-          P(at[r], at[c]) = inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
-        }
-      }
+      refit_on_kept();
     }
     update_posterior();
   }

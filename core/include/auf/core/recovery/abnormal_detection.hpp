@@ -23,7 +23,16 @@
 
 namespace auf::recovery {
 
-enum class RefitRule { kFixed, kReoptimise };
+/// kFixed: the first fit's hyperparameters throughout. kOnceOnInliers: the loop runs with the
+/// first fit's hyperparameters; when it stops, ML-II runs once more on the readings kept
+/// (warm-started), and the loop resumes with those until it stops again. The first fit is
+/// inflated by the abnormal readings themselves (a burst of 10 dB in 5 % of the readings doubles
+/// the fitted noise in the simulated world), which hides the smaller bursts; one refit on the
+/// inliers removes that inflation but, the 1.96 rule being a per-reading test, it then flags
+/// the Gaussian tails: measured, peer data at 1000 scans precision 0.50 / recall 1.00 (kFixed
+/// 0.95 / 0.98), simulated world precision 0.34-0.37 / recall 0.74-0.78 (kFixed 0.52 / 0.60-0.62).
+/// It is there to be measured. kReoptimise: ML-II after every removal.
+enum class RefitRule { kFixed, kOnceOnInliers, kReoptimise };
 
 struct AbnormalDetectionParams {
   double threshold = 1.96;           ///< On |r|: the two-sided 5 % point of a standard normal.
