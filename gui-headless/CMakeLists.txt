@@ -3,6 +3,7 @@ add_library(auf_app
   src/image_diff_command.cpp
   src/pipeline.cpp
   src/recover_command.cpp
+  src/recovery_stage.cpp
   src/authors_command.cpp
   src/segment_command.cpp
 )

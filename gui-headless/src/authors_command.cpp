@@ -51,15 +51,8 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
   const std::size_t aps = survey.aps.size();
 
   recovery::SignalRecoveryInput input;
-  std::vector<Point2d> locations;
-  for (const Scan& s : survey.scans) locations.push_back(s.pose_in_map.position_m);
-  input.survey = FingerprintDatabase(locations, aps);
-  for (std::size_t i = 0; i < survey.scans.size(); ++i) {
-    for (const Reading& r : survey.scans[i].readings) {
-      if (r.rssi_dbm) input.survey.Set(i, static_cast<std::size_t>(r.ap), r.band, *r.rssi_dbm, Provenance::kMeasured);
-    }
-  }
-  input.region_of_location.assign(locations.size(), 0);  // one site, one region (86-108 scans)
+  input.survey = DatabaseFromScans(survey.scans, aps);
+  input.region_of_location.assign(survey.scans.size(), 0);  // one site, one region (86-108 scans)
   input.aps = survey.aps;
   for (const Scan& s : map.scans) input.grid_m.push_back(s.pose_in_map.position_m);
   input.region_of_grid.assign(input.grid_m.size(), 0);

@@ -52,8 +52,12 @@ int main(int argc, char** argv) {
   demo->add_option("--out", demo_out, "Run folder to write (replaced atomically)")->capture_default_str();
   demo->add_option("--seed", demo_seed, "Override the scenario seed");
   auf::gui::ScenarioStages run_stages;
-  demo->add_flag("--recovery", run_stages.recovery,
-                 "Also survey the corridors and squares and run signal recovery (stages a-d) against the truth");
+  const char* recovery_help =
+      "Also survey the corridors and squares and run signal recovery against the truth: day 0 with the resurvey, "
+      "the baseline survey, and the maintenance days";
+  const char* days_help = "With --recovery: the maintenance re-surveys after day 0 (comma-separated days; none: '')";
+  demo->add_flag("--recovery", run_stages.recovery, recovery_help);
+  demo->add_option("--maintenance-days", run_stages.maintenance_days, days_help)->delimiter(',')->capture_default_str();
   demo->add_flag("--print-scenario", print_scenario,
                  "Print the default scenario YAML (a starting point for `auf run`) and exit");
 
@@ -64,8 +68,8 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML")->required();
   run->add_option("--out", run_out, "Run folder to write (replaced atomically)")->required();
   run->add_option("--seed", run_seed, "Override the scenario seed");
-  run->add_flag("--recovery", run_stages.recovery,
-                "Also survey the corridors and squares and run signal recovery (stages a-d) against the truth");
+  run->add_flag("--recovery", run_stages.recovery, recovery_help);
+  run->add_option("--maintenance-days", run_stages.maintenance_days, days_help)->delimiter(',')->capture_default_str();
 
   // auf import
   auto* import = app.add_subcommand("import", "Import a real scan log into a run folder");

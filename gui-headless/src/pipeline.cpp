@@ -25,15 +25,13 @@
 #include "auf/robot/inflation/inflation.hpp"
 #include "auf/robot/motion/motion.hpp"
 #include "auf/robot/motion/survey_execution.hpp"
-#include "auf/core/recovery/signal_recovery.hpp"
-#include "auf/core/gp/gaussian_process.hpp"
-#include <limits>
 #include "auf/robot/radio/studies.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
 #include "auf/robot/world/ap_placement.hpp"
 #include "auf/robot/world/floor_generator.hpp"
 #include "auf/reports/compare.hpp"
 #include "auf/reports/report.hpp"
+#include "recovery_stage.hpp"
 
 namespace auf::gui {
 
@@ -137,211 +135,6 @@ CoveragePath PlanFloor(RunWriter& writer, Metrics& metrics, const std::string& n
   metrics.Set("compute." + name + ".plan_s", seconds);
   writer.RecordTiming("plan." + name, seconds);
   return plan.path;
-}
-
-/// The survey area of signal recovery: the corridor and square regions of a generated floor (the
-/// authors surveyed a corridor and a square; the offices would multiply the scans by ten).
-RegionLabels SurveyArea(const RegionLabels& regions, const FloorPlan& plan) {
-  std::map<std::int32_t, std::pair<Point2d, int>> centroid;
-  for (int r = 0; r < regions.geometry.height_cells; ++r) {
-    for (int c = 0; c < regions.geometry.width_cells; ++c) {
-      const std::int32_t id = regions.at({c, r});
-      if (id <= 0) continue;
-      auto& [sum, count] = centroid[id];
-      if (count == 0) sum = Point2d::Zero();
-      sum += regions.geometry.CellCenter({c, r});
-      ++count;
-    }
-  }
-  std::set<std::int32_t> keep;
-  for (const auto& [id, sum_count] : centroid) {
-    const Point2d at = sum_count.first / sum_count.second;
-    for (const Room& room : plan.rooms) {
-      const bool open = room.kind == "corridor" || room.kind == "square";
-      if (open && at.x() >= room.min_m.x() && at.x() <= room.max_m.x() && at.y() >= room.min_m.y() && at.y() <= room.max_m.y()) {
-        keep.insert(id);
-      }
-    }
-  }
-  RegionLabels area = regions;
-  for (std::int32_t& id : area.labels) {
-    if (!keep.count(id)) id = 0;
-  }
-  return area;
-}
-
-/// floors/NAME_recovery_maps.json: for the AP and band with the most abnormal readings, the GP
-/// maps at the grid points without recovery (measured readings only), after lost-signal recovery,
-/// and after abnormal recovery, with the survey points by kind (paper Figs. 9-10). The first two
-/// use the detection's hyperparameters of each region, so the panels differ by their data only.
-void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable& aps, const recovery::SignalRecoveryInput& input,
-                       const recovery::SignalRecoveryResult& result) {
-  std::map<std::pair<int, int>, std::size_t> flags;
-  for (const recovery::DetectionTask& t : result.detection) flags[{t.ap, BandIndex(t.band)}] += t.detection.abnormal.size();
-  std::pair<int, int> chosen{-1, 0};
-  std::size_t most = 0;
-  for (const auto& [key, count] : flags) {
-    if (count > most) {
-      most = count;
-      chosen = key;
-    }
-  }
-  if (chosen.first < 0) return;
-  const auto ap = static_cast<std::size_t>(chosen.first);
-  const Band band = chosen.second == 0 ? Band::k2G4 : Band::k5G;
-  const double weak = recovery::SignalRecoveryParams{}.lost.both_lost_dbm;
-  auto map_of = [&](const FingerprintDatabase& db, bool measured_only) {
-    std::vector<double> out(input.grid_m.size(), std::numeric_limits<double>::quiet_NaN());
-    for (const recovery::DetectionTask& t : result.detection) {
-      if (t.ap != chosen.first || t.band != band || !t.detection.tested) continue;
-      std::vector<Point2d> x;
-      std::vector<double> y;
-      for (std::size_t i = 0; i < db.location_count(); ++i) {
-        if (input.region_of_location[i] != t.region) continue;
-        const double v = db.rssi_dbm(i, ap, band);
-        if (!std::isfinite(v) || v <= weak || (measured_only && db.provenance(i, ap, band) != Provenance::kMeasured)) continue;
-        x.push_back(db.locations_m()[i]);
-        y.push_back(v);
-      }
-      if (x.size() < 2) continue;
-      std::vector<Point2d> points;
-      std::vector<std::size_t> index;
-      for (std::size_t g = 0; g < input.grid_m.size(); ++g) {
-        if (input.region_of_grid[g] == t.region) {
-          points.push_back(input.grid_m[g]);
-          index.push_back(g);
-        }
-      }
-      const gp::GaussianProcess gp = gp::GaussianProcess::WithHyperparameters(
-          x, Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())), t.detection.final_fit, gp::FitParams{});
-      Eigen::VectorXd mean, variance;
-      gp.Predict(points, mean, variance);
-      for (std::size_t k = 0; k < index.size(); ++k) out[index[k]] = std::max(weak, mean(static_cast<Eigen::Index>(k)));
-    }
-    return out;
-  };
-  std::vector<double> recovered(input.grid_m.size());
-  for (std::size_t g = 0; g < input.grid_m.size(); ++g) recovered[g] = result.map.mean(g, ap, band);
-  nlohmann::json points = {{"measured", nlohmann::json::array()}, {"lost_recovered", nlohmann::json::array()},
-                           {"abnormal", nlohmann::json::array()}};
-  for (std::size_t i = 0; i < input.survey.location_count(); ++i) {
-    const Point2d& p = input.survey.locations_m()[i];
-    const nlohmann::json at = {p.x(), p.y()};
-    if (result.after_lost.provenance(i, ap, band) == Provenance::kRecoveredDualBand) points["lost_recovered"].push_back(at);
-    else if (input.survey.provenance(i, ap, band) == Provenance::kMeasured) points["measured"].push_back(at);
-    const Provenance final_provenance = result.recovered.provenance(i, ap, band);
-    if (final_provenance == Provenance::kPredictedByGp || final_provenance == Provenance::kRecoveredFromPrevious) {
-      points["abnormal"].push_back(at);
-    }
-  }
-  nlohmann::json grid = nlohmann::json::array();
-  for (const Point2d& g : input.grid_m) grid.push_back({g.x(), g.y()});
-  auto values = [](const std::vector<double>& v) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const double x : v) out.push_back(std::isfinite(x) ? nlohmann::json(std::round(x * 100) / 100) : nlohmann::json(nullptr));
-    return out;
-  };
-  const nlohmann::json doc = {
-      {"ap", aps[ap].name}, {"band", std::string(BandName(band))}, {"grid_m", grid},
-      {"maps", {{"without_recovery", values(map_of(input.survey, true))},
-                {"lost_recovery", values(map_of(result.after_lost, false))},
-                {"abnormal_recovery", values(recovered)}}},
-      {"points", points}};
-  WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_recovery_maps.json"), doc.dump() + "\n");
-}
-
-/// Signal recovery on a generated floor (paper §IV-C, §V): the AuF survey of the survey area
-/// without sojourn on day 0, stages (a)-(d), scored against the radio world's truth; the
-/// recovery.*, gpmap.* and compute.* metrics.
-void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor, const FloorInitialization& init, Rng rng) {
-  Metrics& metrics = writer.metrics();
-  const RegionLabels area = SurveyArea(init.regions, floor.plan);
-  const robot::CoveragePlan plan = robot::PlanCoverage(area, init.inflated, robot::CoveragePlannerParams{});
-  if (plan.path.survey_waypoints.empty()) return;
-  Rng world_rng = rng.Fork("world");
-  const robot::RadioWorld world(floor.plan, floor.aps, robot::RadioParams{}, world_rng);
-  const robot::MotionParams motion;
-  const robot::Trajectory trajectory = robot::BuildSurveyTrajectory(plan.path, SurveyMethod::kWithoutSojourn, motion);
-  const robot::ExecutedSurvey run =
-      robot::ExecuteSurvey(trajectory, SurveyMethod::kWithoutSojourn, name, 0, world, {}, rng.Fork("survey"));
-
-  recovery::SignalRecoveryInput input;
-  std::vector<Point2d> locations;
-  for (const Scan& scan : run.survey.scans) locations.push_back(scan.pose_in_map.position_m);
-  input.survey = FingerprintDatabase(locations, floor.aps.size());
-  auto region_at = [&](const Point2d& p) {
-    const auto cell = area.geometry.CellAt(p);
-    return cell ? area.at(*cell) : 0;
-  };
-  for (std::size_t i = 0; i < run.survey.scans.size(); ++i) {
-    for (const Reading& r : run.survey.scans[i].readings) {
-      if (r.rssi_dbm) input.survey.Set(i, static_cast<std::size_t>(r.ap), r.band, *r.rssi_dbm, Provenance::kMeasured);
-    }
-    input.region_of_location.push_back(region_at(locations[i]));
-  }
-  input.aps = floor.aps;
-  for (const RegionSurveyPlan& region : plan.path.regions) {
-    for (const Point2d& g : region.grid_points_m) {
-      input.grid_m.push_back(g);
-      input.region_of_grid.push_back(region.region_id);
-    }
-  }
-  recovery::SignalRecoveryParams params;
-  params.threads = 2;
-  const recovery::SignalRecoveryResult result = recovery::RecoverSignals(input, params);
-
-  // Scores against the truth: recovered lost readings and the map against the noise-free signal,
-  // abnormal flags against the injected disturbances (on measured readings).
-  double lost_squared = 0;
-  std::size_t lost_count = 0, tp = 0, fp = 0, fn = 0;
-  for (const ReadingTruth& t : run.truth) {
-    const auto i = static_cast<std::size_t>(t.scan);
-    const auto a = static_cast<std::size_t>(t.ap);
-    if (result.after_lost.provenance(i, a, t.band) == Provenance::kRecoveredDualBand && t.loss == LossCause::kRandomDrop) {
-      const double e = result.recovered.rssi_dbm(i, a, t.band) - t.clean_dbm;
-      lost_squared += e * e;
-      ++lost_count;
-    }
-    if (input.survey.provenance(i, a, t.band) == Provenance::kMeasured) {
-      const Provenance p = result.recovered.provenance(i, a, t.band);
-      const bool flagged = p == Provenance::kPredictedByGp || p == Provenance::kRecoveredFromPrevious;
-      const bool abnormal = t.abnormal_offset_db != 0.0;
-      tp += flagged && abnormal;
-      fp += flagged && !abnormal;
-      fn += !flagged && abnormal;
-    }
-  }
-  double map_squared = 0;
-  std::size_t map_count = 0;
-  for (std::size_t g = 0; g < input.grid_m.size(); ++g) {
-    for (std::size_t a = 0; a < floor.aps.size(); ++a) {
-      for (const Band band : kBands) {
-        const double clean = world.MeanRssiDbm(static_cast<int>(a), band, input.grid_m[g], 0);
-        const double mean = result.map.mean(g, a, band);
-        if (!std::isfinite(clean) || !std::isfinite(mean) || clean < -85.0) continue;  // heard well there
-        map_squared += (mean - clean) * (mean - clean);
-        ++map_count;
-      }
-    }
-  }
-  WriteRecoveryMaps(writer, name, floor.aps, input, result);
-  const std::string r = "recovery." + name;
-  metrics.Set(r + ".survey_scans", static_cast<double>(run.survey.scans.size()));
-  metrics.Set(r + ".regions", static_cast<double>(plan.path.regions.size()));
-  metrics.Set(r + ".lost_recovered", static_cast<double>(result.lost.recovered));
-  metrics.Set(r + ".filled_weak", static_cast<double>(result.lost.filled_weak));
-  if (lost_count) metrics.Set(r + ".lost_rmse_db", std::sqrt(lost_squared / static_cast<double>(lost_count)));
-  metrics.Set(r + ".abnormal_flagged", static_cast<double>(tp + fp));
-  metrics.Set(r + ".abnormal_injected", static_cast<double>(tp + fn));
-  if (tp + fp) metrics.Set(r + ".abnormal_precision", static_cast<double>(tp) / static_cast<double>(tp + fp));
-  if (tp + fn) metrics.Set(r + ".abnormal_recall", static_cast<double>(tp) / static_cast<double>(tp + fn));
-  metrics.Set(r + ".resurvey_points", static_cast<double>(result.resurvey_locations.size()));
-  if (map_count) metrics.Set("gpmap." + name + ".rmse_db", std::sqrt(map_squared / static_cast<double>(map_count)));
-  metrics.Set("gpmap." + name + ".grid_points", static_cast<double>(input.grid_m.size()));
-  metrics.Set("compute." + name + ".recovery_s", result.times.recovery_s());
-  metrics.Set("compute." + name + ".gpmap_s", result.times.map_s);
-  writer.RecordTiming("recovery." + name, result.times.recovery_s());
-  writer.RecordTiming("gpmap." + name, result.times.map_s);
 }
 
 /// Survey time and energy of a plan driven by AuF (without sojourn) and by the baseline (10 s
@@ -510,7 +303,10 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     SurveyTimeEnergy(metrics, spec.name, PlanFloor(writer, metrics, spec.name, initialization));
     if (stages.recovery && spec.layout != FloorLayout::kMap) {
       hooks.Report("recovery " + spec.name, (static_cast<double>(i) + 0.5) / params.floors.size());
-      RecoverFloor(writer, spec.name, generated.back(), initialization, floor_rng.Fork("recovery"));
+      RecoveryStageParams recovery;
+      recovery.maintenance_days = stages.maintenance_days;
+      RecoverFloor(writer, spec.name, generated.back(), initialization.inflated, initialization.regions, recovery,
+                   floor_rng.Fork("recovery"));
     }
     const double seconds = watch.Seconds();
     metrics.Set("compute." + spec.name + ".floor_s", seconds);

@@ -212,11 +212,14 @@ Image RenderMapView(const MapViewSpec& spec) {
     for (std::size_t i = 0; i < group.points_m.size(); ++i) {
       const auto [x, y] = px(group.points_m[i]);
       cairo_new_path(cr);
-      // Markers with a white rim so they read on any background.
+      // Markers with a white rim so they read on any background (a thinner one on small
+      // markers, which a full rim would turn white, and none on dots).
       const double r = group.size_px / 2;
-      canvas.SetColor(Rgba{255, 255, 255, 255});
-      cairo_arc(cr, x, y, r + 1.6, 0, 2 * M_PI);
-      cairo_fill(cr);
+      if (group.size_px >= 2) {
+        canvas.SetColor(Rgba{255, 255, 255, 255});
+        cairo_arc(cr, x, y, r + (group.size_px < 4 ? 0.6 : 1.6), 0, 2 * M_PI);
+        cairo_fill(cr);
+      }
       canvas.SetColor(group.color);
       detail::MarkerPath(cr, group.marker == Marker::kNone ? Marker::kCircle : group.marker, x, y,
                          group.size_px);

@@ -1,5 +1,6 @@
 // The signal-recovery figures (paper Figs. 9-10) from floors/NAME_recovery_maps.json.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -61,6 +62,7 @@ render::MapPoints Points(const nlohmann::json& list, const std::string& label, r
 
 void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink) {
   std::vector<Panel> lost, abnormal, three_d;
+  bool baseline_drawn = false;
   for (const StoredFloor& floor : floors) {
     const fs::path file = run.dir / "floors" / (floor.name + "_recovery_maps.json");
     if (floor.map.empty() || !fs::exists(file)) continue;
@@ -85,11 +87,30 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     lost.push_back(panel("lost_recovery", "lost recovered",
                          {Points(points["lost_recovered"], "recovered (other band)", green, 1.6)}, "gpmap-lost-recovery"));
     abnormal.push_back(panel("lost_recovery", "before abnormal recovery",
-                             {Points(points["abnormal"], "abnormal (flagged)", vermilion, 3.0)},
+                             {Points(points["abnormal"], "abnormal (flagged)", vermilion, 5.0)},
                              "gpmap-before-abnormal"));
-    abnormal.push_back(panel("abnormal_recovery", "after abnormal recovery",
-                             {Points(points["abnormal"], "abnormal, replaced", vermilion, 3.0)},
-                             "gpmap-after-abnormal"));
+    // After the resurvey: the abnormal points it replaced, and those still holding a prediction
+    // (from the GP or the previous day).
+    std::vector<render::MapPoints> after;
+    if (points.contains("resurveyed") && !points["resurveyed"].empty()) {
+      nlohmann::json kept = nlohmann::json::array();
+      for (const auto& p : points["abnormal"]) {
+        if (std::find(points["resurveyed"].begin(), points["resurveyed"].end(), p) == points["resurveyed"].end()) kept.push_back(p);
+      }
+      after.push_back(Points(points["resurveyed"], "re-surveyed", blue, 5.0, render::Marker::kSquare));
+      after.push_back(Points(kept, "still predicted", vermilion, 5.0));
+    } else {
+      after.push_back(Points(points["abnormal"], "abnormal, replaced", vermilion, 5.0));
+    }
+    abnormal.push_back(panel("abnormal_recovery", "after abnormal recovery", std::move(after), "gpmap-after-abnormal"));
+    if (doc["maps"].contains("baseline")) {
+      // The same baseline panel closes both figures, as in the paper.
+      Panel baseline = panel("baseline", "baseline (10 s sojourn)", {Points(grid, "sojourn points", render::Rgba{40, 40, 40, 255}, 1.2)},
+                             "gpmap-baseline");
+      lost.push_back(baseline);
+      abnormal.push_back(std::move(baseline));
+      baseline_drawn = true;
+    }
     // The final map as a lit height field over the floor (OSMesa).
     const ScalarField height = Rasterise(floor.map, grid, doc["maps"]["abnormal_recovery"], 0.4);
     render::HeightFieldSpec spec3d;
@@ -100,15 +121,17 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     spec3d.height_px = 540;
     three_d.push_back({floor.name + " GP map 3-D", "gpmap-3d-" + floor.name, render::RenderHeightField(spec3d), std::nullopt});
   }
+  const std::string baseline_note = baseline_drawn ? " The last panel is the baseline survey's map (a 10 s sojourn at every grid point)." : "";
   if (!lost.empty()) {
     sink.Add("gpmap-lost-recovery", lost,
              "Simulated AuF survey of the corridors and squares, day 0, for the AP and band with the most abnormal "
-             "readings. The baseline (sojourn) map is not computed yet.");
+             "readings." + baseline_note);
   }
   if (!three_d.empty()) sink.Add("gpmap-3d", three_d);
   if (!abnormal.empty()) {
     sink.Add("gpmap-abnormal-recovery", abnormal,
-             "First survey: abnormal readings take the GP's prediction until the resurvey (listed, not yet driven).");
+             "First survey: the abnormal readings take the GP's prediction, then the robot re-surveys their points "
+             "with sojourn and the sojourn's readings replace the predictions." + baseline_note);
   }
 }
 

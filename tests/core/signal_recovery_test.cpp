@@ -131,6 +131,81 @@ TEST(SignalRecovery, FirstSurveyListsResurveyPointsAndThreadsChangeNothing) {
   EXPECT_EQ(one.resurvey_locations, two.resurvey_locations);
 }
 
+// First survey: the resurvey's sojourn readings (the clean signal plus 1 dB noise here) replace
+// the GP's predictions at the listed locations, and the map refitted on the merged database is
+// closer to the clean field. Stage (d) alone on RecoverSignals's database gives its map.
+TEST(SignalRecovery, TheResurveyReplacesPredictionsAndTheMapIsRefittedAlone) {
+  Rng rng(5);
+  const World w = MakeWorld(rng, false);
+  const SignalRecoveryParams params;
+  const SignalRecoveryResult r = RecoverSignals(w.input, params);
+  const FingerprintMap again = FitFingerprintMap(r.recovered, w.input.region_of_location, w.input.aps, w.input.grid_m,
+                                                 w.input.region_of_grid, params, r.detection);
+  EXPECT_EQ(again.mean_dbm, r.map.mean_dbm);
+  EXPECT_EQ(again.variance_db2, r.map.variance_db2);
+
+  // The robot stops at every listed location but the last; the last AP's 5 GHz radio is not heard.
+  ASSERT_GT(r.resurvey_locations.size(), 2u);
+  std::vector<std::size_t> visited(r.resurvey_locations.begin(), r.resurvey_locations.end() - 1);
+  std::vector<Point2d> stops_m;
+  std::vector<Scan> scans;
+  for (const std::size_t i : visited) {
+    stops_m.push_back(w.input.survey.locations_m()[i]);
+    for (int k = 0; k < 3; ++k) {
+      Scan scan;
+      for (int a = 0; a < 2; ++a) {
+        for (const Band band : kBands) {
+          if (a == 1 && band == Band::k5G) continue;
+          scan.readings.push_back({a, band, w.clean[i][static_cast<std::size_t>(2 * a + BandIndex(band))] + rng.Normal(0, 1)});
+        }
+      }
+      scans.push_back(scan);
+    }
+  }
+  std::vector<std::vector<const Scan*>> scans_of_stop(visited.size());
+  for (std::size_t k = 0; k < visited.size(); ++k) {
+    for (int j = 0; j < 3; ++j) scans_of_stop[k].push_back(&scans[3 * k + static_cast<std::size_t>(j)]);
+  }
+  const FingerprintDatabase stops = DatabaseFromStops(stops_m, scans_of_stop, 2);
+  // The mean of a stop's three readings.
+  EXPECT_NEAR(stops.rssi_dbm(0, 0, Band::k2G4),
+              (*scans[0].readings[0].rssi_dbm + *scans[1].readings[0].rssi_dbm + *scans[2].readings[0].rssi_dbm) / 3, 1e-12);
+  EXPECT_EQ(stops.provenance(0, 1, Band::k5G), Provenance::kLost);
+
+  FingerprintDatabase merged = r.recovered;
+  const ResurveyMerge merge = MergeResurvey(merged, stops, visited);
+  const std::size_t predicted_before = r.recovered.Count(Provenance::kPredictedByGp);
+  EXPECT_GT(merge.replaced, 0u);
+  EXPECT_EQ(merged.Count(Provenance::kResurveyed), merge.replaced);
+  EXPECT_EQ(merged.Count(Provenance::kPredictedByGp), predicted_before - merge.replaced);
+  double squared_before = 0, squared_after = 0;
+  for (std::size_t k = 0; k < visited.size(); ++k) {
+    const std::size_t i = visited[k];
+    for (std::size_t a = 0; a < 2; ++a) {
+      for (const Band band : kBands) {
+        if (merged.provenance(i, a, band) != Provenance::kResurveyed) continue;
+        EXPECT_EQ(merged.rssi_dbm(i, a, band), stops.rssi_dbm(k, a, band));
+        const double clean = w.clean[i][2 * a + static_cast<std::size_t>(BandIndex(band))];
+        squared_before += std::pow(r.recovered.rssi_dbm(i, a, band) - clean, 2);
+        squared_after += std::pow(merged.rssi_dbm(i, a, band) - clean, 2);
+      }
+    }
+  }
+  EXPECT_LT(squared_after, 0.5 * squared_before);
+  // A reading not heard at its stop keeps the prediction and is counted; the unvisited location too.
+  for (std::size_t k = 0; k < visited.size(); ++k) {
+    if (r.recovered.provenance(visited[k], 1, Band::k5G) == Provenance::kPredictedByGp) {
+      EXPECT_EQ(merged.provenance(visited[k], 1, Band::k5G), Provenance::kPredictedByGp);
+    }
+  }
+  EXPECT_GT(merge.not_heard, 0u);
+  const FingerprintMap refitted = FitFingerprintMap(merged, w.input.region_of_location, w.input.aps, w.input.grid_m,
+                                                    w.input.region_of_grid, params, r.detection);
+  EXPECT_NE(refitted.mean_dbm, r.map.mean_dbm);
+  EXPECT_THROW(MergeResurvey(merged, stops, std::vector<std::size_t>(visited.size(), merged.location_count())), InputError);
+  EXPECT_THROW(MergeResurvey(merged, stops, {}), InputError);
+}
+
 TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {
   Rng rng(4);
   World w = MakeWorld(rng, false);

@@ -2,6 +2,8 @@
 // library and through the real `auf` binary (exit codes and one-line errors).
 
 #include <gtest/gtest.h>
+
+#include <set>
 #include <sys/wait.h>
 
 #include <array>
@@ -499,6 +501,7 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
   ScenarioStages stages;
   stages.radio_study = false;
   stages.recovery = true;
+  stages.maintenance_days = {3};
   RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "gen", {}, {}, stages);
   const RunFolder run(dir / "gen");
   for (const char* floor : {"A", "B"}) {
@@ -514,6 +517,21 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
     EXPECT_LT(run.metrics.Get(std::string("gpmap.") + floor + ".rmse_db").value_or(99), 4.5);
     EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".recovery_s").value_or(0), 0.0);
     EXPECT_GT(run.metrics.Get(std::string("compute.") + floor + ".gpmap_s").value_or(0), 0.0);
+    // The resurvey of the abnormal points: driven, merged, and closer to the truth than the GP's
+    // predictions it replaced.
+    EXPECT_GT(run.metrics.Get(std::string("survey.") + floor + ".resurvey.time_min").value_or(0), 1.0);
+    EXPECT_GT(run.metrics.Get(r + ".resurvey_replaced").value_or(0), 100);
+    EXPECT_LT(run.metrics.Get(r + ".resurvey_rmse_db").value_or(99), run.metrics.Get(r + ".abnormal_replaced_rmse_db").value_or(0));
+    // The baseline's map and a maintenance day recovering from day 0.
+    EXPECT_LT(run.metrics.Get(std::string("gpmap.") + floor + ".baseline_rmse_db").value_or(99), 4.5);
+    EXPECT_LT(run.metrics.Get(std::string("gpmap.") + floor + ".day3.rmse_db").value_or(99), 4.5);
+    EXPECT_GT(run.metrics.Get(r + ".day3.from_previous").value_or(0), 100);
+    EXPECT_FALSE(run.metrics.Get(r + ".day6.survey_scans"));
+  }
+  std::set<std::string> databases;
+  for (const StoredDatabase& db : run.database->ReadDatabases()) databases.insert(db.floor + "/" + db.name);
+  for (const char* name : {"A/raw", "A/lost_recovered", "A/abnormal_recovered", "A/auf", "A/baseline", "B/auf-day3"}) {
+    EXPECT_TRUE(databases.count(name)) << name;
   }
   // The GP maps before and after recovery are drawn (paper Figs. 9-10), one pair per floor, and
   // the final map in 3-D.
@@ -521,7 +539,8 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
   EXPECT_NE(html.find("<figure id=\"fig-gpmap-lost-recovery\""), std::string::npos);
   EXPECT_NE(html.find("<figure id=\"fig-gpmap-abnormal-recovery\""), std::string::npos);
   EXPECT_NE(html.find("<figure id=\"fig-gpmap-3d\""), std::string::npos);
-  for (const char* png : {"gpmap-no-recovery-A.png", "gpmap-lost-recovery-B.png", "gpmap-after-abnormal-A.png", "gpmap-3d-B.png"}) {
+  for (const char* png : {"gpmap-no-recovery-A.png", "gpmap-lost-recovery-B.png", "gpmap-after-abnormal-A.png", "gpmap-baseline-B.png",
+                          "gpmap-3d-B.png"}) {
     EXPECT_TRUE(fs::exists(dir / "gen" / "figures" / png)) << png;
   }
   // Off by default: a plain run has no recovery metrics.

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "auf/core/error.hpp"
 #include "auf/core/statistics.hpp"
@@ -74,12 +75,142 @@ struct TaskKey {
   Band band;
 };
 
+// Every (region, AP, band) of the scans' and the grid's regions, the APs' bands only.
+std::vector<TaskKey> Tasks(const std::vector<int>& region_of_location, const std::vector<int>& region_of_grid,
+                           const ApTable& aps) {
+  std::set<int> region_ids(region_of_location.begin(), region_of_location.end());
+  region_ids.insert(region_of_grid.begin(), region_of_grid.end());
+  std::vector<TaskKey> tasks;
+  for (const int region : region_ids) {
+    for (std::size_t a = 0; a < aps.size(); ++a) {
+      for (const Band band : kBands) {
+        if (aps[a].HasBand(band)) tasks.push_back({region, static_cast<int>(a), band});
+      }
+    }
+  }
+  return tasks;
+}
+
 bool Usable(const FingerprintDatabase& db, std::size_t i, std::size_t ap, Band band, double weak_dbm) {
   const double v = db.rssi_dbm(i, ap, band);
   return std::isfinite(v) && v > weak_dbm && db.provenance(i, ap, band) != Provenance::kLost;
 }
 
 }  // namespace
+
+FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vector<int>& region_of_location,
+                                 const ApTable& aps, const std::vector<Point2d>& grid_m, const std::vector<int>& region_of_grid,
+                                 const SignalRecoveryParams& params, const std::vector<DetectionTask>& warm_start) {
+  params.Validate();
+  const std::size_t n = db.location_count();
+  if (region_of_location.size() != n || grid_m.size() != region_of_grid.size() || db.ap_count() != aps.size()) {
+    throw InputError("<fingerprint map>", 0, "layout",
+                     "= " + std::to_string(region_of_location.size()) + " regions for " + std::to_string(n) + " locations, " +
+                         std::to_string(region_of_grid.size()) + " for " + std::to_string(grid_m.size()) +
+                         " grid points, " + std::to_string(aps.size()) + " APs for " + std::to_string(db.ap_count()));
+  }
+  const double weak = params.lost.both_lost_dbm;
+  const std::vector<TaskKey> tasks = Tasks(region_of_location, region_of_grid, aps);
+  std::map<std::tuple<int, int, int>, const AbnormalDetection*> warm;
+  for (const DetectionTask& t : warm_start) warm[{t.region, t.ap, BandIndex(t.band)}] = &t.detection;
+  FingerprintMap map(grid_m, region_of_grid, aps.size());
+  std::map<int, std::vector<std::size_t>> grid_of_region;
+  for (std::size_t g = 0; g < grid_m.size(); ++g) grid_of_region[region_of_grid[g]].push_back(g);
+  // Per region, the locations it fits: its own and those within the border margin of its grid points.
+  std::map<int, std::vector<std::size_t>> scans_of_region;
+  for (const auto& [region, points] : grid_of_region) {
+    std::vector<Point2d> grid_points;
+    for (const std::size_t g : points) grid_points.push_back(grid_m[g]);
+    const PointBuckets buckets(grid_points, std::max(params.border_margin_m, 0.1));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (region_of_location[i] == region ||
+          (params.border_margin_m > 0 && buckets.Nearest(db.locations_m()[i], params.border_margin_m) >= 0)) {
+        scans_of_region[region].push_back(i);
+      }
+    }
+  }
+  detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
+    const TaskKey& key = tasks[t];
+    const auto grid_it = grid_of_region.find(key.region);
+    if (grid_it == grid_of_region.end()) return;
+    const auto ap = static_cast<std::size_t>(key.ap);
+    std::vector<Point2d> x;
+    std::vector<double> y;
+    // find(), not operator[]: tasks run in parallel, and a region with grid points but no scans
+    // has no entry to insert into.
+    static const std::vector<std::size_t> kNoScans;
+    const auto scans_it = scans_of_region.find(key.region);
+    for (const std::size_t i : scans_it == scans_of_region.end() ? kNoScans : scans_it->second) {
+      const double v = db.rssi_dbm(i, ap, key.band);
+      if (std::isfinite(v) && v > weak) {
+        x.push_back(db.locations_m()[i]);
+        y.push_back(v);
+      }
+    }
+    std::vector<Point2d> points;
+    for (const std::size_t g : grid_it->second) points.push_back(grid_m[g]);
+    Eigen::VectorXd mean, variance, reading;
+    if (static_cast<int>(y.size()) < params.min_map_readings) {
+      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
+      const double m = y.empty() ? weak : values.mean();
+      const double v = y.empty() ? 25.0 : (values.array() - m).square().mean() + 4.0;
+      mean = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), m);
+      reading = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), v);
+    } else {
+      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
+      const auto warm_it = warm.find({key.region, key.ap, BandIndex(key.band)});
+      const AbnormalDetection* d = warm_it != warm.end() && warm_it->second->tested ? warm_it->second : nullptr;
+      gp::FitParams fit = params.abnormal.fit;
+      std::optional<gp::GaussianProcess> model;
+      if (d && !params.map_reoptimise) {
+        model = gp::GaussianProcess::WithHyperparameters(x, values, d->final_fit, fit);
+      } else {
+        if (d) {
+          fit.initial = d->final_fit;
+          fit.restarts = 0;
+        }
+        fit.max_fit_points = params.map_max_fit_points;
+        model = gp::GaussianProcess::Fit(x, values, fit);
+      }
+      model->Predict(points, mean, variance, &reading);
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::size_t at = map.Offset(grid_it->second[k], ap, key.band);
+      map.mean_dbm[at] = std::max(weak, mean(static_cast<Eigen::Index>(k)));
+      map.variance_db2[at] = reading(static_cast<Eigen::Index>(k));
+    }
+  });
+  return map;
+}
+
+ResurveyMerge MergeResurvey(FingerprintDatabase& recovered, const FingerprintDatabase& stops,
+                            const std::vector<std::size_t>& location_of_stop) {
+  if (stops.location_count() != location_of_stop.size() || stops.ap_count() != recovered.ap_count()) {
+    throw InputError("<resurvey merge>", 0, "stops",
+                     "= " + std::to_string(stops.location_count()) + " stops for " + std::to_string(location_of_stop.size()) +
+                         " locations, " + std::to_string(stops.ap_count()) + " APs for " + std::to_string(recovered.ap_count()));
+  }
+  ResurveyMerge merge;
+  for (std::size_t k = 0; k < location_of_stop.size(); ++k) {
+    const std::size_t i = location_of_stop[k];
+    if (i >= recovered.location_count()) {
+      throw InputError("<resurvey merge>", 0, "location_of_stop[" + std::to_string(k) + "]",
+                       "= " + std::to_string(i) + ": the database has " + std::to_string(recovered.location_count()));
+    }
+    for (std::size_t a = 0; a < recovered.ap_count(); ++a) {
+      for (const Band band : kBands) {
+        if (recovered.provenance(i, a, band) != Provenance::kPredictedByGp) continue;
+        if (stops.provenance(k, a, band) == Provenance::kMeasured) {
+          recovered.Set(i, a, band, stops.rssi_dbm(k, a, band), Provenance::kResurveyed);
+          ++merge.replaced;
+        } else {
+          ++merge.not_heard;
+        }
+      }
+    }
+  }
+  return merge;
+}
 
 SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const SignalRecoveryParams& params) {
   params.Validate();
@@ -109,16 +240,7 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
 
   // (b) Abnormal signals, per (region, AP, band).
   start = Clock::now();
-  std::set<int> region_ids(input.region_of_location.begin(), input.region_of_location.end());
-  region_ids.insert(input.region_of_grid.begin(), input.region_of_grid.end());
-  std::vector<TaskKey> tasks;
-  for (const int region : region_ids) {
-    for (std::size_t a = 0; a < input.aps.size(); ++a) {
-      for (const Band band : kBands) {
-        if (input.aps[a].HasBand(band)) tasks.push_back({region, static_cast<int>(a), band});
-      }
-    }
-  }
+  const std::vector<TaskKey> tasks = Tasks(input.region_of_location, input.region_of_grid, input.aps);
   std::vector<std::vector<std::size_t>> task_cells(tasks.size());
   result.detection.resize(tasks.size());
   detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
@@ -200,74 +322,10 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
   result.resurvey_locations.assign(resurvey.begin(), resurvey.end());
   result.times.abnormal_recovery_s = Since(start);
 
-  // (d) The GP map, per (region, AP, band), at the region's grid points.
+  // (d) The GP map.
   start = Clock::now();
-  result.map = FingerprintMap(input.grid_m, input.region_of_grid, input.aps.size());
-  std::map<int, std::vector<std::size_t>> grid_of_region;
-  for (std::size_t g = 0; g < input.grid_m.size(); ++g) grid_of_region[input.region_of_grid[g]].push_back(g);
-  // Per region, the scans it fits: its own and those within the border margin of its grid points.
-  std::map<int, std::vector<std::size_t>> scans_of_region;
-  for (const auto& [region, points] : grid_of_region) {
-    std::vector<Point2d> grid_points;
-    for (const std::size_t g : points) grid_points.push_back(input.grid_m[g]);
-    const PointBuckets buckets(grid_points, std::max(params.border_margin_m, 0.1));
-    for (std::size_t i = 0; i < n; ++i) {
-      if (input.region_of_location[i] == region ||
-          (params.border_margin_m > 0 && buckets.Nearest(survey.locations_m()[i], params.border_margin_m) >= 0)) {
-        scans_of_region[region].push_back(i);
-      }
-    }
-  }
-  detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
-    const TaskKey& key = tasks[t];
-    const auto grid_it = grid_of_region.find(key.region);
-    if (grid_it == grid_of_region.end()) return;
-    const auto ap = static_cast<std::size_t>(key.ap);
-    std::vector<Point2d> x;
-    std::vector<double> y;
-    // find(), not operator[]: tasks run in parallel, and a region with grid points but no scans
-    // has no entry to insert into.
-    static const std::vector<std::size_t> kNoScans;
-    const auto scans_it = scans_of_region.find(key.region);
-    for (const std::size_t i : scans_it == scans_of_region.end() ? kNoScans : scans_it->second) {
-      const double v = result.recovered.rssi_dbm(i, ap, key.band);
-      if (std::isfinite(v) && v > weak) {
-        x.push_back(survey.locations_m()[i]);
-        y.push_back(v);
-      }
-    }
-    std::vector<Point2d> points;
-    for (const std::size_t g : grid_it->second) points.push_back(input.grid_m[g]);
-    Eigen::VectorXd mean, variance, reading;
-    if (static_cast<int>(y.size()) < params.min_map_readings) {
-      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
-      const double m = y.empty() ? weak : values.mean();
-      const double v = y.empty() ? 25.0 : (values.array() - m).square().mean() + 4.0;
-      mean = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), m);
-      reading = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(points.size()), v);
-    } else {
-      const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
-      const AbnormalDetection& d = result.detection[t].detection;
-      gp::FitParams fit = params.abnormal.fit;
-      std::optional<gp::GaussianProcess> model;
-      if (d.tested && !params.map_reoptimise) {
-        model = gp::GaussianProcess::WithHyperparameters(x, values, d.final_fit, fit);
-      } else {
-        if (d.tested) {
-          fit.initial = d.final_fit;
-          fit.restarts = 0;
-        }
-        fit.max_fit_points = params.map_max_fit_points;
-        model = gp::GaussianProcess::Fit(x, values, fit);
-      }
-      model->Predict(points, mean, variance, &reading);
-    }
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const std::size_t at = result.map.Offset(grid_it->second[k], ap, key.band);
-      result.map.mean_dbm[at] = std::max(weak, mean(static_cast<Eigen::Index>(k)));
-      result.map.variance_db2[at] = reading(static_cast<Eigen::Index>(k));
-    }
-  });
+  result.map = FitFingerprintMap(result.recovered, input.region_of_location, input.aps, input.grid_m, input.region_of_grid,
+                                 params, result.detection);
   result.times.map_s = Since(start);
   return result;
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -95,6 +96,46 @@ bool FingerprintDatabase::operator==(const FingerprintDatabase& other) const {
     if (!(a == b || (std::isnan(a) && std::isnan(b)))) return false;
   }
   return true;
+}
+
+FingerprintDatabase DatabaseFromScans(const std::vector<Scan>& scans, std::size_t ap_count) {
+  std::vector<Point2d> locations;
+  locations.reserve(scans.size());
+  for (const Scan& scan : scans) locations.push_back(scan.pose_in_map.position_m);
+  FingerprintDatabase db(std::move(locations), ap_count);
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    for (const Reading& r : scans[i].readings) {
+      if (r.rssi_dbm) db.Set(i, static_cast<std::size_t>(r.ap), r.band, *r.rssi_dbm, Provenance::kMeasured);
+    }
+  }
+  return db;
+}
+
+FingerprintDatabase DatabaseFromStops(const std::vector<Point2d>& stops_m,
+                                      const std::vector<std::vector<const Scan*>>& scans_of_stop, std::size_t ap_count) {
+  AUF_CHECK(stops_m.size() == scans_of_stop.size()) << stops_m.size() << " stops, " << scans_of_stop.size() << " scan lists";
+  FingerprintDatabase db(stops_m, ap_count);
+  std::vector<double> sum(ap_count * kBandCount);
+  std::vector<int> heard(ap_count * kBandCount);
+  for (std::size_t k = 0; k < stops_m.size(); ++k) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(heard.begin(), heard.end(), 0);
+    for (const Scan* scan : scans_of_stop[k]) {
+      for (const Reading& r : scan->readings) {
+        if (!r.rssi_dbm) continue;
+        const std::size_t at = static_cast<std::size_t>(r.ap) * kBandCount + static_cast<std::size_t>(BandIndex(r.band));
+        sum[at] += *r.rssi_dbm;
+        ++heard[at];
+      }
+    }
+    for (std::size_t a = 0; a < ap_count; ++a) {
+      for (const Band band : kBands) {
+        const std::size_t at = a * kBandCount + static_cast<std::size_t>(BandIndex(band));
+        if (heard[at] > 0) db.Set(k, a, band, sum[at] / heard[at], Provenance::kMeasured);
+      }
+    }
+  }
+  return db;
 }
 
 }  // namespace auf

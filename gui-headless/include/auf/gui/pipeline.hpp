@@ -17,10 +17,13 @@ namespace auf::gui {
 /// Which stages a scenario run executes (later issues add survey, recovery, localization).
 struct ScenarioStages {
   bool radio_study = true;  ///< The paper's radio studies on the generated floors.
-  /// Signal recovery on the generated floors (an AuF survey of the corridors and squares, stages
-  /// a-d, scored against the radio world): opt-in until its quality on the simulated world meets
-  /// issue 7's targets (about 40 s more on the default scenario).
+  /// Signal recovery on the generated floors (recovery_stage.hpp: the AuF survey of the corridors
+  /// and squares with stages a-d and the resurvey, the baseline survey, the maintenance days; all
+  /// scored against the radio world): opt-in until its quality on the simulated world meets
+  /// issue 7's targets and its time fits the demo.
   bool recovery = false;
+  /// With recovery: the maintenance re-surveys after day 0, each recovering from the previous.
+  std::vector<int> maintenance_days = {3, 6, 9, 12};
   /// Imported run folders whose surveys are analysed beside the simulated ones (--from).
   std::vector<std::filesystem::path> real_runs;
 };

@@ -86,6 +86,25 @@ struct SignalRecoveryResult {
   StageTimes times;
 };
 
+/// Stage (d) alone: the GP map of a fingerprint database (after a resurvey merged into it, or of
+/// the baseline survey's database). Each task's ML-II starts from the hyperparameters of the
+/// same (region, AP, band) in `warm_start` when there are some (stage (b)'s), else from the
+/// data with the fit's restarts. \throws InputError when the layout disagrees with `db`.
+FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vector<int>& region_of_location,
+                                 const ApTable& aps, const std::vector<Point2d>& grid_m, const std::vector<int>& region_of_grid,
+                                 const SignalRecoveryParams& params, const std::vector<DetectionTask>& warm_start = {});
+
+/// Abnormal recovery of a first survey (§V-B), once the robot has re-surveyed the resurvey list
+/// with sojourn: `stops` holds one location per stop (DatabaseFromStops) and
+/// `location_of_stop[k]` the index into `recovered` that stop k re-surveyed. Each reading there
+/// still holding the GP's prediction (predicted-by-gp) takes the stop's value, provenance
+/// resurveyed; one not heard at the stop keeps the prediction and is counted.
+struct ResurveyMerge {
+  std::size_t replaced = 0, not_heard = 0;
+};
+ResurveyMerge MergeResurvey(FingerprintDatabase& recovered, const FingerprintDatabase& stops,
+                            const std::vector<std::size_t>& location_of_stop);
+
 /// Runs stages (a)-(d). \throws InputError when the input's parts disagree in size,
 /// ConfigError for bad params.
 SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const SignalRecoveryParams& params);

@@ -11,6 +11,7 @@
 
 #include "auf/core/types/access_point.hpp"
 #include "auf/core/types/geometry.hpp"
+#include "auf/core/types/scan.hpp"
 
 namespace auf {
 
@@ -64,5 +65,15 @@ class FingerprintDatabase {
   std::vector<double> rssi_dbm_;
   std::vector<Provenance> provenance_;
 };
+
+/// One location per scan, at the scan's logged position: the readings heard are measured, the
+/// rest lost (the survey's raw database). \pre every reading's ap < ap_count.
+FingerprintDatabase DatabaseFromScans(const std::vector<Scan>& scans, std::size_t ap_count);
+
+/// One location per stop of a survey with sojourn (the baseline, a resurvey): each (AP, band)
+/// takes the mean in dBm of the readings heard in the stop's scans, lost if none was heard.
+/// \pre stops_m.size() == scans_of_stop.size(), every reading's ap < ap_count.
+FingerprintDatabase DatabaseFromStops(const std::vector<Point2d>& stops_m,
+                                      const std::vector<std::vector<const Scan*>>& scans_of_stop, std::size_t ap_count);
 
 }  // namespace auf
