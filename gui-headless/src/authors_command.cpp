@@ -1,5 +1,6 @@
 #include "auf/gui/authors_command.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -7,7 +8,10 @@
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/scan_logs.hpp"
+#include "auf/core/io/atomic_file.hpp"
+#include "auf/core/store/run_store.hpp"
 #include "io_util.hpp"
+#include "run_commit.hpp"
 
 namespace auf::gui {
 
@@ -106,6 +110,7 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
   }
   // The GP map at their grid points, both floored at -90 dBm as their maps are.
   nlohmann::json per_ap = nlohmann::json::array();
+  nlohmann::json auf_values = nlohmann::json::array(), authors_values = nlohmann::json::array();
   double map_squared = 0;
   std::size_t map_count = 0;
   for (std::size_t a = 0; a < aps; ++a) {
@@ -118,6 +123,10 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
         const double our_value = std::max(-90.0, result.map.mean(g, a, band));
         ap_squared += (our_value - their_value) * (our_value - their_value);
         ++n;
+        if (our_value > -90.0 || their_value > -90.0) {
+          auf_values.push_back(std::round(our_value * 100) / 100);
+          authors_values.push_back(std::round(their_value * 100) / 100);
+        }
       }
       map_squared += ap_squared;
       map_count += n;
@@ -135,7 +144,42 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
                              {"rmse_vs_authors_db", compared ? std::sqrt(squared / static_cast<double>(compared)) : 0.0}}},
           {"map", {{"grid_points", map.scans.size()},
                    {"rmse_vs_authors_db", map_count ? std::sqrt(map_squared / static_cast<double>(map_count)) : 0.0},
-                   {"per_ap", per_ap}}}};
+                   {"per_ap", per_ap}}},
+          {"map_values", {{"auf", auf_values}, {"authors", authors_values}}}};
+}
+
+std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest>& sites, const std::filesystem::path& out_dir) {
+  if (sites.empty()) throw ConfigError("recover-authors: no site given");
+  RunWriter writer(out_dir);
+  writer.manifest()["job"] = "authors";
+  nlohmann::json all = nlohmann::json::array();
+  Metrics& metrics = writer.metrics();
+  for (const AuthorsComparisonRequest& request : sites) {
+    for (const char* file : {"resurveyed/survey0.csv", "resurveyed/outlier0.csv", "resurveyed/recover0.csv",
+                             "fingerprint_map/recover0_mean.csv"}) {
+      writer.RecordInputFile(request.site_dir / file);
+    }
+    writer.RecordInputFile(request.ap_list);
+    const auto start = std::chrono::steady_clock::now();
+    nlohmann::json site = CompareWithAuthors(request);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string name = site["site"].get<std::string>();
+    const std::string prefix = "authors." + name;
+    metrics.Set(prefix + ".scans", site["scans"].get<double>());
+    metrics.Set(prefix + ".abnormal_auf", site["abnormal"]["auf"].get<double>());
+    metrics.Set(prefix + ".abnormal_authors", site["abnormal"]["authors"].get<double>());
+    metrics.Set(prefix + ".abnormal_both", site["abnormal"]["both"].get<double>());
+    metrics.Set(prefix + ".lost_recovered_auf", site["lost_recovery"]["auf"].get<double>());
+    metrics.Set(prefix + ".lost_recovered_authors", site["lost_recovery"]["authors"].get<double>());
+    metrics.Set(prefix + ".lost_rmse_vs_authors_db", site["lost_recovery"]["rmse_vs_authors_db"].get<double>());
+    metrics.Set(prefix + ".map_rmse_vs_authors_db", site["map"]["rmse_vs_authors_db"].get<double>());
+    metrics.Set("compute.authors." + name + "_s", seconds);
+    writer.RecordTiming("authors." + name, seconds);
+    all.push_back(std::move(site));
+  }
+  WriteFileAtomically(writer.staging_dir() / "studies" / "authors.json", all.dump() + "\n");
+  CommitWithReport(writer);
+  return out_dir;
 }
 
 }  // namespace auf::gui

@@ -216,9 +216,12 @@ int main(int argc, char** argv) {
   auto* recover_authors = app.add_subcommand(
       "recover-authors", "Signal recovery on an AuF authors' robot survey, compared with their outputs");
   auf::gui::AuthorsComparisonRequest authors_request;
-  std::string authors_site, authors_ap_list;
-  recover_authors->add_option("site", authors_site, "Site folder (resurveyed/, fingerprint_map/, candidate.csv)")->required();
+  std::vector<std::string> authors_sites;
+  std::string authors_ap_list, authors_out;
+  recover_authors->add_option("site", authors_sites, "Site folder(s) (resurveyed/, fingerprint_map/, candidate.csv)")->required();
   recover_authors->add_option("--ap-list", authors_ap_list, "AP.txt: the 2N BSSIDs in column order")->required();
+  recover_authors->add_option("--out", authors_out,
+                              "Run folder to write with the comparison's report (default: print the comparison as JSON)");
 
   // auf info
   auto* info = app.add_subcommand("info", "Summarise a run folder");
@@ -307,9 +310,22 @@ int main(int argc, char** argv) {
       std::cout << result.timings.dump() << "\n";
       if (result.quality) std::cout << result.quality->dump() << "\n";
     } else if (*recover_authors) {
-      authors_request.site_dir = authors_site;
-      authors_request.ap_list = authors_ap_list;
-      std::cout << auf::gui::CompareWithAuthors(authors_request).dump(1) << "\n";
+      std::vector<auf::gui::AuthorsComparisonRequest> sites;
+      for (const std::string& site : authors_sites) {
+        authors_request.site_dir = site;
+        authors_request.ap_list = authors_ap_list;
+        sites.push_back(authors_request);
+      }
+      if (!authors_out.empty()) {
+        PrintFinished(auf::gui::WriteAuthorsRun(sites, authors_out));
+      } else {
+        nlohmann::json all = nlohmann::json::array();
+        for (const auto& site : sites) {
+          all.push_back(auf::gui::CompareWithAuthors(site));
+          all.back().erase("map_values");  // thousands of numbers, for the report's scatter
+        }
+        std::cout << (all.size() == 1 ? all[0] : all).dump(1) << "\n";
+      }
     } else if (*info) {
       std::cout << auf::gui::DescribeRun(info_run);
     }

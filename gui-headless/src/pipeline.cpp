@@ -32,6 +32,7 @@
 #include "auf/reports/compare.hpp"
 #include "auf/reports/report.hpp"
 #include "recovery_stage.hpp"
+#include "run_commit.hpp"
 
 namespace auf::gui {
 
@@ -185,17 +186,6 @@ void FloorPlanMetrics(Metrics& metrics, const std::string& prefix, const FloorPl
   metrics.Set(prefix + ".doors", static_cast<double>(plan.doors.size()));
 }
 
-/// Finalizes the run, writes its report into the staging folder and renames the folder into
-/// place: the report is part of the atomic run folder.
-void CommitWithReport(RunWriter& writer) {
-  writer.Finalize();
-  {
-    const RunFolder staged(writer.staging_dir());
-    reports::WriteRunReport(staged, writer.staging_dir() / "report.html");
-  }
-  writer.Commit();
-}
-
 /// `auf import ros-map`: a run holding one floor's map and no survey yet.
 fs::path ImportMapOnly(const ImportRequest& request, const fs::path& out_dir) {
   Stopwatch total;
@@ -247,6 +237,16 @@ void RadioStudyMetrics(Metrics& metrics, const RadioStudyResults& study) {
 }
 
 }  // namespace
+
+void CommitWithReport(RunWriter& writer) {
+  writer.Finalize();
+  {
+    const RunFolder staged(writer.staging_dir());
+    reports::WriteRunReport(staged, writer.staging_dir() / "report.html");
+  }
+  writer.Commit();
+}
+
 
 fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
                      const fs::path& scenario_file, const ProgressHooks& hooks,

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "auf/core/error.hpp"
 #include "auf/render/height_field.hpp"
 #include "auf/render/map_view.hpp"
+#include "auf/reports/html.hpp"
 #include "report_parts.hpp"
 
 namespace auf::reports::detail {
@@ -132,6 +135,66 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     sink.Add("gpmap-abnormal-recovery", abnormal,
              "First survey: the abnormal readings take the GP's prediction, then the robot re-surveys their points "
              "with sojourn and the sojourn's readings replace the predictions." + baseline_note);
+  }
+}
+
+void AddAuthorsFigures(const RunFolder& run, FigureSink& sink) {
+  const fs::path file = run.dir / "studies" / "authors.json";
+  if (!fs::exists(file)) return;
+  const nlohmann::json sites = ReadJsonFile(file);
+  std::vector<Panel> panels;
+  std::ostringstream table;
+  table << "<div id=\"fig-table-authors\"><table><thead><tr><th>site</th><th class=\"num\">scans</th>"
+        << "<th class=\"num\">lost recovered (authors / auf)</th><th class=\"num\">RMSE vs theirs [dB]</th>"
+        << "<th class=\"num\">abnormal flags (authors / auf / both)</th><th class=\"num\">GP map RMSE vs theirs [dB]</th>"
+        << "</tr></thead><tbody>";
+  auto number = [](const nlohmann::json& v, int decimals) {
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(decimals) << v.get<double>();
+    return out.str();
+  };
+  for (const nlohmann::json& site : sites) {
+    const std::string name = site.value("site", "?");
+    const nlohmann::json& lost = site["lost_recovery"];
+    const nlohmann::json& abnormal = site["abnormal"];
+    table << "<tr><td>" << HtmlEscape(name) << "</td><td class=\"num\">" << number(site["scans"], 0) << "</td><td class=\"num\">"
+          << number(lost["authors"], 0) << " / " << number(lost["auf"], 0) << "</td><td class=\"num\">"
+          << number(lost["rmse_vs_authors_db"], 2) << "</td><td class=\"num\">" << number(abnormal["authors"], 0) << " / "
+          << number(abnormal["auf"], 0) << " / " << number(abnormal["both"], 0) << "</td><td class=\"num\">"
+          << number(site["map"]["rmse_vs_authors_db"], 2) << "</td></tr>";
+    if (!site.contains("map_values")) continue;
+    render::ChartSpec spec;
+    spec.title = name + ": GP means, auf vs authors";
+    spec.x.label = "Authors' GP mean [dBm]";
+    spec.y.label = "auf GP mean [dBm]";
+    spec.x.min = spec.y.min = -92.0;
+    spec.x.max = spec.y.max = -20.0;
+    spec.width_px = 520;
+    spec.height_px = 480;
+    render::Series points;
+    points.kind = render::SeriesKind::kScatter;
+    points.label = "grid point, AP and band";
+    points.opacity = 0.5;
+    points.marker_size_px = 4.0;
+    points.x = site["map_values"]["authors"].get<std::vector<double>>();
+    points.y = site["map_values"]["auf"].get<std::vector<double>>();
+    render::Series diagonal;
+    diagonal.label = "equal";
+    diagonal.x = {-92.0, -20.0};
+    diagonal.y = {-92.0, -20.0};
+    diagonal.dashed = true;
+    diagonal.color = render::Rgba{90, 90, 90, 255};
+    spec.series = {points, diagonal};
+    spec.legend = render::LegendPosition::kTopLeft;
+    panels.push_back(FigureSink::Chart(name, "authors-map-" + name, spec));
+  }
+  table << "</tbody></table><p class=\"tablecaption\"><b>fig-table-authors.</b> auf's signal recovery on the AuF authors' "
+        << "own robot surveys (raw survey0.csv of each site), against their outputs: readings they recovered from the other "
+        << "band (recover0.csv) and auf's values for them, their abnormal flags (outlier0.csv) beside auf's, and the GP map "
+        << "against theirs (fingerprint_map/recover0_mean.csv, both floored at -90 dBm).</p></div>\n";
+  sink.AddHtml("table-authors", table.str());
+  if (!panels.empty()) {
+    sink.Add("authors-map", panels, "Points on the dashed line agree; both maps are floored at -90 dBm as the authors' are.");
   }
 }
 

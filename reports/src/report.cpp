@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "auf/core/error.hpp"
@@ -52,6 +53,7 @@ constexpr FigureInfo kFigures[] = {
     {"gpmap-lost-recovery", "lost-signal", "GP maps of one AP from the survey without sojourn: measured readings only, with lost-signal recovery, and the baseline survey's map, with the measured and recovered points (paper Fig. 9).", "signal recovery"},
     {"day-shift", "abnormal-signal", "The same path surveyed three days apart (paper Fig. 8).", "the radio study"},
     {"gpmap-abnormal-recovery", "abnormal-signal", "GP maps before and after abnormal-signal recovery (GP prediction, then the resurvey with sojourn), and the baseline survey's map, with the abnormal points (paper Fig. 10).", "signal recovery"},
+    {"table-recovery", "fingerprint-map", "Signal recovery per floor and survey day against the simulated truth: lost readings, abnormal flags, replaced values and the GP map, for the first survey (before and after the resurvey), the baseline and the maintenance days.", "signal recovery"},
     {"gpmap-3d", "fingerprint-map", "GP mean of one AP as a lit height field over the floor map.", "the GP fingerprint map"},
     {"cdf-lost-recovery", "localization", "Error CDFs without sojourn vs with lost-signal recovery (paper Fig. 11).", "localization"},
     {"cdf-abnormal-recovery", "localization", "Error CDFs without vs with abnormal-signal recovery (paper Fig. 12).", "localization"},
@@ -60,6 +62,8 @@ constexpr FigureInfo kFigures[] = {
     {"table-localization", "localization", "Localization error statistics per database and algorithm.", "localization"},
     {"table-time-energy", "time-energy", "Survey time and energy per component, AuF vs baseline (paper Tables 1-2).", "survey execution"},
     {"table-compute", "compute", "Computation time per stage.", ""},
+    {"table-authors", "real-data", "auf's signal recovery on the AuF authors' own robot surveys against their outputs: recovered lost readings, abnormal flags and the GP map.", "the comparison with the authors (auf recover-authors --out)"},
+    {"authors-map", "real-data", "auf's GP map against the authors' at their grid points, every AP and band.", "the comparison with the authors (auf recover-authors --out)"},
 };
 
 struct SectionInfo {
@@ -71,6 +75,7 @@ constexpr SectionInfo kSections[] = {
     {"lost-signal", "3. Lost-signal recovery"},     {"abnormal-signal", "4. Abnormal-signal recovery"},
     {"fingerprint-map", "5. Fingerprint map"},      {"localization", "6. Localization"},
     {"time-energy", "7. Time and energy"},          {"compute", "8. Computation cost"},
+    {"real-data", "9. The AuF authors' surveys"},
 };
 
 // ---- HTML pieces ------------------------------------------------------------------------------
@@ -226,6 +231,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   detail::AddPlanFigures(run, floors, sink);
   detail::AddRecoveryFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
+  detail::AddAuthorsFigures(run, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {
     // Paper Tables 1-2: survey time and energy per component, AuF vs baseline, per floor, from
@@ -258,6 +264,63 @@ BuiltReport BuildRunReport(const RunFolder& run) {
           "Survey time and energy per component, AuF vs baseline (paper Tables 1-2), from the motion and energy models "
           "over the planned paths: AuF drives lanes at one WiFi scan per grid point and connections at 0.5 m/s; the "
           "baseline stops 10 s at every grid point.",
+          table);
+    }
+  }
+  {
+    // Signal recovery per floor and survey day, against the simulated truth (recovery.* and
+    // gpmap.* metrics of the recovery stage).
+    Table table;
+    table.header = {"floor", "survey", "scans", "lost recovered", "lost RMSE [dB]", "abnormal flagged", "precision",
+                    "recall", "replaced RMSE [dB]", "map RMSE [dB]"};
+    table.numeric = {false, false, true, true, true, true, true, true, true, true};
+    for (const StoredFloor& floor : floors) {
+      const std::string r = "recovery." + floor.name, g = "gpmap." + floor.name;
+      if (!run.metrics.Get(r + ".survey_scans")) continue;
+      auto value = [&](const std::string& key, int decimals) {
+        const auto v = run.metrics.Get(key);
+        return v ? FormatNumber(*v, decimals) : std::string("\u2013");
+      };
+      table.rows.push_back({floor.name, "day 0, before the resurvey", value(r + ".survey_scans", 0), value(r + ".lost_recovered", 0),
+                            value(r + ".lost_rmse_db", 2), value(r + ".abnormal_flagged", 0), value(r + ".abnormal_precision", 2),
+                            value(r + ".abnormal_recall", 2), value(r + ".abnormal_replaced_rmse_db", 2),
+                            value(g + ".before_resurvey_rmse_db", 2)});
+      if (run.metrics.Get(r + ".resurvey_replaced")) {
+        table.rows.push_back({floor.name,
+                              "day 0, resurvey: " + value(r + ".resurvey_points", 0) + " points, " +
+                                  value("survey." + floor.name + ".resurvey.time_min", 1) + " min",
+                              "", value(r + ".resurvey_replaced", 0) + " replaced", "", "", "", "",
+                              value(r + ".resurvey_rmse_db", 2), value(g + ".rmse_db", 2)});
+      }
+      if (run.metrics.Get(g + ".baseline_rmse_db")) {
+        table.rows.push_back({floor.name, "baseline (10 s sojourn)", "", "", "", "", "", "", "", value(g + ".baseline_rmse_db", 2)});
+      }
+      std::set<int> days;  // the maintenance days, from keys recovery.F.dayD.survey_scans
+      const std::string day_prefix = r + ".day", day_suffix = ".survey_scans";
+      for (const auto& [key, v] : run.metrics.values()) {
+        if (key.size() > day_prefix.size() + day_suffix.size() && key.compare(0, day_prefix.size(), day_prefix) == 0 &&
+            key.compare(key.size() - day_suffix.size(), day_suffix.size(), day_suffix) == 0) {
+          const std::string digits = key.substr(day_prefix.size(), key.size() - day_prefix.size() - day_suffix.size());
+          if (!digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos && digits.size() < 6) {
+            days.insert(std::stoi(digits));
+          }
+        }
+      }
+      for (const int day : days) {
+        const std::string d = r + ".day" + std::to_string(day);
+        table.rows.push_back({floor.name, "day " + std::to_string(day) + ", from the previous survey", value(d + ".survey_scans", 0),
+                              "", value(d + ".lost_rmse_db", 2), value(d + ".abnormal_flagged", 0),
+                              value(d + ".abnormal_precision", 2), value(d + ".abnormal_recall", 2),
+                              value(d + ".abnormal_replaced_rmse_db", 2), value(g + ".day" + std::to_string(day) + ".rmse_db", 2)});
+      }
+    }
+    if (!table.rows.empty()) {
+      blocks["table-recovery"] = TableElement(
+          "table-recovery",
+          "Signal recovery of the simulated surveys of the corridors and squares, against the radio world's noise-free "
+          "signal: RMSE of the recovered lost readings, the abnormal flags against the injected disturbances, the RMSE "
+          "of the values that replaced the truly abnormal readings (GP prediction, resurvey, or the previous day plus "
+          "its shift), and the GP map's RMSE where the AP is heard above -85 dBm.",
           table);
     }
   }

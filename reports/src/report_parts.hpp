@@ -48,6 +48,10 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
 /// The signal-recovery GP maps (paper Figs. 9-10) from floors/NAME_recovery_maps.json.
 void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 
+/// The comparison with the AuF authors' own outputs (fig-authors-map, fig-table-authors) from
+/// studies/authors.json, if the run has it (`auf recover-authors --out`).
+void AddAuthorsFigures(const RunFolder& run, FigureSink& sink);
+
 /// The survey-plan figures (region axes, survey grid, survey path) from floors/NAME_plan.json.
 void AddPlanFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 

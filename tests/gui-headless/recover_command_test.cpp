@@ -9,6 +9,7 @@
 #include "auf/core/error.hpp"
 #include "auf/core/io/peer_csv.hpp"
 #include "auf/core/rng.hpp"
+#include "auf/core/store/run_store.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -132,7 +133,21 @@ TEST(RecoverAuthors, RunsOnTheAuthorsSurveysAndComparesWithTheirOutputs) {
     EXPECT_GT(j["abnormal"]["both"].get<int>(), 0);
     EXPECT_EQ(j["map"]["per_ap"].size(), 38u);
     EXPECT_LT(j["map"]["rmse_vs_authors_db"].get<double>(), 10.0);
+    EXPECT_EQ(j["map_values"]["auf"].size(), j["map_values"]["authors"].size());
+    EXPECT_GT(j["map_values"]["auf"].size(), 1000u);
   }
+  // As a run folder: the metrics and the report's section on the authors' surveys.
+  test::TempDir dir;
+  std::vector<AuthorsComparisonRequest> sites;
+  for (const char* site : {"3F_square", "3F_corridor"}) sites.push_back({root / site, root / "AP.txt", {}});
+  WriteAuthorsRun(sites, dir / "authors");
+  const RunFolder run(dir / "authors");
+  EXPECT_GT(run.metrics.Get("authors.3F_square.lost_recovered_authors").value_or(0), 100);
+  EXPECT_LT(run.metrics.Get("authors.3F_corridor.map_rmse_vs_authors_db").value_or(99), 10.0);
+  const std::string html = test::ReadText(dir / "authors" / "report.html");
+  EXPECT_NE(html.find("id=\"fig-table-authors\""), std::string::npos);
+  EXPECT_NE(html.find("<figure id=\"fig-authors-map\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "authors" / "figures" / "authors-map-3F_corridor.png"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 /// fingerprint_map/recover0_mean.csv (RMSE per AP).
 
 #include <filesystem>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,7 +21,15 @@ struct AuthorsComparisonRequest {
   recovery::SignalRecoveryParams params;
 };
 
-/// \throws IoError, InputError naming the file and field.
+/// \throws IoError, InputError naming the file and field. The result's "map_values" holds both
+/// maps' means, all APs and bands pooled, where either is above -90 dBm (for the scatter).
 nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request);
+
+/// `--out RUN`: the comparison of every site as a run folder with its report (the section on the
+/// authors' surveys): studies/authors.json, metrics authors.SITE.{scans, abnormal_auf,
+/// abnormal_authors, abnormal_both, lost_recovered_auf, lost_recovered_authors,
+/// lost_rmse_vs_authors_db, map_rmse_vs_authors_db}, and the input files hashed in the manifest.
+/// \throws as CompareWithAuthors; nothing is left under `out_dir` then.
+std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest>& sites, const std::filesystem::path& out_dir);
 
 }  // namespace auf::gui
