@@ -17,6 +17,8 @@ auf_set_warnings(auf_core_types)
 add_library(auf_core
   src/gp/gaussian_process.cpp
   src/gp/lapack.cpp
+  src/localization/fingerprint_localizer.cpp
+  src/localization/particle_filter.cpp
   src/recovery/abnormal_detection.cpp
   src/recovery/svr.cpp
   src/recovery/lost_recovery.cpp

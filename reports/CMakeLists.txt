@@ -4,6 +4,7 @@ add_library(auf_reports
   src/html.cpp
   src/initialization_figures.cpp
   src/recovery_figures.cpp
+  src/localization_figures.cpp
   src/radio_figures.cpp
   src/image_diff_report.cpp
   src/report.cpp

@@ -9,6 +9,7 @@ add_library(auf_robot
   src/map_discovery/scan_matcher.cpp
   src/motion/motion.cpp
   src/motion/survey_execution.cpp
+  src/motion/test_walk.cpp
   src/radio/radio_world.cpp
   src/radio/scanner.cpp
   src/radio/studies.cpp

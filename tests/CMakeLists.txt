@@ -10,6 +10,7 @@ auf_add_test_suite(core
   SOURCES core/error_rng_test.cpp core/types_test.cpp core/map_io_test.cpp
           core/scan_logs_test.cpp core/auf_wide_csv_test.cpp core/scenario_yaml_test.cpp
           core/run_store_test.cpp core/gaussian_process_test.cpp core/abnormal_detection_test.cpp core/lost_recovery_test.cpp core/signal_recovery_test.cpp core/peer_csv_test.cpp
+          core/localization_test.cpp
   LIBS auf_core)
 auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp robot/radio_test.cpp robot/studies_test.cpp robot/inflation_free_space_test.cpp robot/segmentation_test.cpp robot/map_discovery_test.cpp robot/coverage_planner_test.cpp robot/motion_test.cpp robot/survey_execution_test.cpp LIBS auf_robot)
 auf_add_test_suite(render

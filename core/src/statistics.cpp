@@ -15,6 +15,30 @@ double Median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
+double Percentile(std::vector<double> values, double p) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double rank = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (rank - static_cast<double>(below)) * (values[above] - values[below]);
+}
+
+ErrorSummary SummarizeErrors(const std::vector<double>& errors_m) {
+  ErrorSummary s;
+  s.count = errors_m.size();
+  if (errors_m.empty()) return s;
+  double sum = 0;
+  for (const double e : errors_m) sum += e;
+  s.mean_m = sum / static_cast<double>(errors_m.size());
+  s.median_m = Percentile(errors_m, 50);
+  s.p75_m = Percentile(errors_m, 75);
+  s.p80_m = Percentile(errors_m, 80);
+  s.p95_m = Percentile(errors_m, 95);
+  s.max_m = *std::max_element(errors_m.begin(), errors_m.end());
+  return s;
+}
 
 namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();

@@ -55,9 +55,10 @@ int main(int argc, char** argv) {
   const char* recovery_help =
       "Also survey the corridors and squares and run signal recovery against the truth: day 0 with the resurvey, "
       "the baseline survey, and the maintenance days";
-  const char* days_help = "With --recovery: the maintenance re-surveys after day 0 (comma-separated days; none: '')";
+  const char* days_help = "With --recovery: the maintenance re-surveys after day 0 (comma-separated days, or 'none')";
+  std::vector<std::string> maintenance_days;
   demo->add_flag("--recovery", run_stages.recovery, recovery_help);
-  demo->add_option("--maintenance-days", run_stages.maintenance_days, days_help)->delimiter(',')->capture_default_str();
+  demo->add_option("--maintenance-days", maintenance_days, days_help)->delimiter(',')->default_str("3,6,9,12");
   demo->add_flag("--print-scenario", print_scenario,
                  "Print the default scenario YAML (a starting point for `auf run`) and exit");
 
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_out, "Run folder to write (replaced atomically)")->required();
   run->add_option("--seed", run_seed, "Override the scenario seed");
   run->add_flag("--recovery", run_stages.recovery, recovery_help);
-  run->add_option("--maintenance-days", run_stages.maintenance_days, days_help)->delimiter(',')->capture_default_str();
+  run->add_option("--maintenance-days", maintenance_days, days_help)->delimiter(',')->default_str("3,6,9,12");
 
   // auf import
   auto* import = app.add_subcommand("import", "Import a real scan log into a run folder");
@@ -233,6 +234,21 @@ int main(int argc, char** argv) {
   auto log = auf::Logger("cli");
 
   try {
+    if (!maintenance_days.empty()) {
+      run_stages.maintenance_days.clear();
+      for (const std::string& day : maintenance_days) {
+        if (day == "none") continue;
+        std::size_t used = 0;
+        int value = 0;
+        try {
+          value = std::stoi(day, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != day.size()) throw auf::ConfigError("--maintenance-days: '" + day + "' is not a day number");
+        run_stages.maintenance_days.push_back(value);
+      }
+    }
     auf::gui::ProgressBar bar;
     if (*demo) {
       if (print_scenario) {

@@ -14,10 +14,14 @@
 #include "auf/core/error.hpp"
 #include "auf/core/gp/gaussian_process.hpp"
 #include "auf/core/io/atomic_file.hpp"
+#include "auf/core/localization/fingerprint_localizer.hpp"
+#include "auf/core/localization/particle_filter.hpp"
+#include "auf/core/statistics.hpp"
 #include "auf/core/recovery/signal_recovery.hpp"
 #include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/motion/motion.hpp"
 #include "auf/robot/motion/survey_execution.hpp"
+#include "auf/robot/motion/test_walk.hpp"
 #include "auf/robot/radio/radio_world.hpp"
 
 namespace auf::gui {
@@ -65,6 +69,19 @@ std::vector<std::vector<const Scan*>> ScansOfStops(const robot::Trajectory& traj
     if (it != starts.begin()) out[static_cast<std::size_t>(it - starts.begin() - 1)].push_back(&scan);
   }
   return out;
+}
+
+/// The database as a fingerprint holds it without recovery: each radio not heard is the weak
+/// value (kFilledWeak), as the raw no-sojourn database and the baseline's stops have it.
+FingerprintDatabase WithNotHeardAsWeak(FingerprintDatabase db, const ApTable& aps, double weak_dbm) {
+  for (std::size_t i = 0; i < db.location_count(); ++i) {
+    for (std::size_t a = 0; a < aps.size(); ++a) {
+      for (const Band band : kBands) {
+        if (aps[a].HasBand(band) && db.provenance(i, a, band) == Provenance::kLost) db.Set(i, a, band, weak_dbm, Provenance::kFilledWeak);
+      }
+    }
+  }
+  return db;
 }
 
 bool Flagged(Provenance p) {
@@ -223,10 +240,81 @@ void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable
   WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_recovery_maps.json"), doc.dump() + "\n");
 }
 
+/// Localization of test walks on each database's GP map (paper §VI-D, Figs. 11-13): KNN and
+/// Bayes, each alone and refined by the particle filter; the localization.* metrics, the error
+/// samples in run.sqlite, and floors/NAME_localization.json (truth and estimates of the AuF
+/// database's Bayes+PF, for the error map).
+void LocalizeFloor(RunWriter& writer, const std::string& name, const OccupancyGrid& walls,
+                   const std::vector<robot::TestWalk>& walks,
+                   const std::vector<std::pair<std::string, const FingerprintMap*>>& maps, std::size_t ap_count,
+                   const RecoveryStageParams& params, Rng rng) {
+  Metrics& metrics = writer.metrics();
+  std::vector<std::vector<localization::Observation>> observations(walks.size());
+  std::vector<std::vector<double>> times(walks.size());
+  std::vector<Point2d> truth;
+  for (std::size_t w = 0; w < walks.size(); ++w) {
+    for (const Scan& scan : walks[w].scans) {
+      observations[w].push_back(localization::ObservationOf(scan, ap_count));
+      times[w].push_back(scan.t_s);
+      truth.push_back(scan.pose_in_map.position_m);
+    }
+  }
+  if (truth.empty()) return;
+  metrics.Set("localization." + name + ".test_scans", static_cast<double>(truth.size()));
+  metrics.Set("localization." + name + ".test_walks", static_cast<double>(walks.size()));
+  nlohmann::json error_map;
+  for (const auto& [database, map] : maps) {
+    const localization::FingerprintLocalizer localizer(*map, params.localizer);
+    const localization::ParticleFilter filter(localizer, &walls, params.particle_filter);
+    std::map<std::string, std::vector<Point2d>> estimates;
+    for (std::size_t w = 0; w < walks.size(); ++w) {
+      auto append = [&](const std::string& algorithm, const std::vector<Point2d>& points) {
+        auto& all = estimates[algorithm];
+        all.insert(all.end(), points.begin(), points.end());
+      };
+      append("knn", localizer.Knn(observations[w]));
+      append("bayes", localizer.Bayes(observations[w]));
+      const std::string walk = "/walk" + std::to_string(w);
+      append("knn_pf", filter.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn")));
+      append("bayes_pf",
+             filter.Track(observations[w], times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes")));
+    }
+    for (const auto& [algorithm, points] : estimates) {
+      ErrorSamples samples{name, database, algorithm, {}};
+      for (std::size_t i = 0; i < points.size(); ++i) samples.errors_m.push_back((points[i] - truth[i]).norm());
+      const ErrorSummary s = SummarizeErrors(samples.errors_m);
+      const std::string prefix = "localization." + name + "." + database + "." + algorithm;
+      metrics.Set(prefix + ".mean_m", s.mean_m);
+      metrics.Set(prefix + ".median_m", s.median_m);
+      metrics.Set(prefix + ".p80_m", s.p80_m);
+      metrics.Set(prefix + ".p95_m", s.p95_m);
+      metrics.Set(prefix + ".max_m", s.max_m);
+      writer.database().WriteErrorSamples(samples);
+      if (database == "auf" && algorithm == "bayes_pf") {
+        nlohmann::json t = nlohmann::json::array(), e = nlohmann::json::array();
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          t.push_back({std::round(truth[i].x() * 100) / 100, std::round(truth[i].y() * 100) / 100});
+          e.push_back({std::round(points[i].x() * 100) / 100, std::round(points[i].y() * 100) / 100});
+        }
+        error_map = {{"database", database}, {"algorithm", algorithm}, {"truth_m", t}, {"estimate_m", e}};
+      }
+    }
+  }
+  if (!error_map.is_null()) {
+    WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_localization.json"), error_map.dump() + "\n");
+  }
+}
+
 }  // namespace
 
 void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor, const robot::InflatedMap& inflated,
                   const RegionLabels& regions, const RecoveryStageParams& params, Rng rng) {
+  for (std::size_t k = 0; k < params.maintenance_days.size(); ++k) {
+    if (params.maintenance_days[k] <= (k ? params.maintenance_days[k - 1] : 0)) {
+      throw ConfigError("maintenance days: " + std::to_string(params.maintenance_days[k]) +
+                        " must be after day 0 and after the day before it");
+    }
+  }
   Metrics& metrics = writer.metrics();
   const RegionLabels area = SurveyArea(regions, floor.plan);
   const robot::CoveragePlan plan = robot::PlanCoverage(area, inflated, robot::CoveragePlannerParams{});
@@ -248,6 +336,10 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   };
   recovery::SignalRecoveryParams recovery_params;
   recovery_params.threads = params.threads;
+  // The maps keep what "not heard on either band" says: the AP is weak there (the simulated
+  // floors have APs out of range in much of the area; leaving those readings out lets the GP
+  // extrapolate a heard-level signal into them, which doubled localization errors).
+  recovery_params.map_weak_readings = true;
   double recovery_s = 0, map_s = 0;
 
   // Day 0: the AuF survey without sojourn and stages (a)-(d).
@@ -331,7 +423,8 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
     for (const std::size_t w : plan.path.survey_waypoints) stops_m.push_back(plan.path.waypoints_m[w]);
     const std::vector<std::vector<const Scan*>> scans_of_stop = ScansOfStops(stop_and_go, baseline.survey.scans);
     AUF_CHECK(scans_of_stop.size() == stops_m.size()) << scans_of_stop.size() << " sojourns for " << stops_m.size() << " stops";
-    const FingerprintDatabase baseline_db = DatabaseFromStops(stops_m, scans_of_stop, ap_count);
+    const FingerprintDatabase baseline_db =
+        WithNotHeardAsWeak(DatabaseFromStops(stops_m, scans_of_stop, ap_count), floor.aps, recovery_params.lost.both_lost_dbm);
     store.WriteDatabase({name, "baseline", baseline_db});
     const auto map_start = std::chrono::steady_clock::now();
     baseline_map = recovery::FitFingerprintMap(baseline_db, regions_of(baseline_db), floor.aps, input.grid_m,
@@ -340,6 +433,36 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
     SetIfFinite(metrics, "gpmap." + name + ".baseline_rmse_db", MapRmseDb(*baseline_map, world, ap_count, 0));
   }
   WriteRecoveryMaps(writer, name, floor.aps, input, result, auf_db, auf_map, baseline_map);
+
+  // Localization on day 0 (paper §VI-D): test walks through the survey area, on the map of each
+  // database (raw and lost-recovered ones are fitted here; their detection fits warm-start them).
+  if (params.localize) {
+    const auto map_start = std::chrono::steady_clock::now();
+    // The raw database as logged: a reading not heard is -100 dBm in the fingerprint (no recovery).
+    const FingerprintDatabase raw_db = WithNotHeardAsWeak(input.survey, floor.aps, recovery_params.lost.both_lost_dbm);
+    const FingerprintMap raw_map = recovery::FitFingerprintMap(raw_db, input.region_of_location, floor.aps, input.grid_m,
+                                                               input.region_of_grid, recovery_params, result.detection);
+    const FingerprintMap lost_map = recovery::FitFingerprintMap(result.after_lost, input.region_of_location, floor.aps,
+                                                                input.grid_m, input.region_of_grid, recovery_params, result.detection);
+    map_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+    robot::InflatedMap walkable = inflated;  // the walkers stay in the surveyed area
+    for (int row = 0; row < walkable.geometry.height_cells; ++row) {
+      for (int col = 0; col < walkable.geometry.width_cells; ++col) {
+        const CellIndex cell{col, row};
+        if (area.geometry.Contains(cell) && area.at(cell) <= 0) walkable.free[walkable.geometry.Offset(cell)] = 0;
+      }
+    }
+    const std::vector<robot::TestWalk> walks =
+        robot::GenerateTestWalks(walkable, input.grid_m, world, 0, params.walks, rng.Fork("test-walks"));
+    std::vector<std::pair<std::string, const FingerprintMap*>> maps = {
+        {"raw", &raw_map}, {"lost_recovered", &lost_map}, {"abnormal_recovered", &result.map}, {"auf", &auf_map}};
+    if (baseline_map) maps.emplace_back("baseline", &*baseline_map);
+    const auto start = std::chrono::steady_clock::now();
+    LocalizeFloor(writer, name, floor.map, walks, maps, ap_count, params, rng.Fork("localization"));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    metrics.Set("compute." + name + ".localization_s", seconds);
+    writer.RecordTiming("localization." + name, seconds);
+  }
 
   // Maintenance: each later survey recovers its abnormal readings from the previous database.
   FingerprintDatabase previous = auf_db;

@@ -8,10 +8,13 @@
 
 #include <vector>
 
+#include "auf/core/localization/fingerprint_localizer.hpp"
+#include "auf/core/localization/particle_filter.hpp"
 #include "auf/core/rng.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/core/types/grid_layers.hpp"
 #include "auf/robot/inflation/inflation.hpp"
+#include "auf/robot/motion/test_walk.hpp"
 #include "auf/core/types/floor_plan.hpp"
 
 namespace auf::gui {
@@ -21,6 +24,10 @@ struct RecoveryStageParams {
   std::vector<int> maintenance_days = {3, 6, 9, 12};
   bool baseline = true;  ///< Also the baseline survey of the same area and its map.
   int threads = 2;       ///< Recovery and map tasks in parallel (identical results).
+  bool localize = true;  ///< Test walks localized on each database's map (day 0).
+  robot::TestWalkParams walks;
+  localization::LocalizerParams localizer;
+  localization::ParticleFilterParams particle_filter;
 };
 
 /// Runs the stage on floor `name`: metrics recovery.NAME.*, gpmap.NAME.*, survey.NAME.resurvey.*,

@@ -1,5 +1,7 @@
 #include "auf/render/chart.hpp"
 
+#include "auf/core/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -414,16 +416,7 @@ Series EmpiricalCdf(const std::vector<double>& samples, const std::string& label
   return s;
 }
 
-double Percentile(std::vector<double> samples, double p) {
-  samples.erase(std::remove_if(samples.begin(), samples.end(), [](double v) { return !Finite(v); }),
-                samples.end());
-  if (samples.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(samples.begin(), samples.end());
-  const double rank = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(samples.size() - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(rank));
-  const std::size_t above = std::min(below + 1, samples.size() - 1);
-  return samples[below] + (rank - static_cast<double>(below)) * (samples[above] - samples[below]);
-}
+double Percentile(std::vector<double> samples, double p) { return auf::Percentile(std::move(samples), p); }
 
 std::pair<Series, Series> HistogramWithNormalFit(const std::vector<double>& samples, int bins,
                                                  double lo, double hi, const std::string& label,

@@ -232,6 +232,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   detail::AddRecoveryFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
   detail::AddAuthorsFigures(run, sink);
+  detail::AddLocalizationFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {
     // Paper Tables 1-2: survey time and energy per component, AuF vs baseline, per floor, from

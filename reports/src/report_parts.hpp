@@ -52,6 +52,10 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
 /// studies/authors.json, if the run has it (`auf recover-authors --out`).
 void AddAuthorsFigures(const RunFolder& run, FigureSink& sink);
 
+/// The localization CDFs (paper Figs. 11-13), fig-table-localization and fig-error-map from the
+/// run's error samples and floors/NAME_localization.json.
+void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
+
 /// The survey-plan figures (region axes, survey grid, survey path) from floors/NAME_plan.json.
 void AddPlanFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);
 

@@ -4,7 +4,9 @@
 #include <set>
 
 #include "auf/core/error.hpp"
+#include "auf/robot/inflation/inflation.hpp"
 #include "auf/robot/motion/survey_execution.hpp"
+#include "auf/robot/motion/test_walk.hpp"
 
 namespace auf::robot {
 namespace {
@@ -93,6 +95,38 @@ TEST(SurveyExecution, WithSojournScansOnlyWhileStandingAtGridPoints) {
     EXPECT_LT(nearest, 1e-9);
   }
   EXPECT_THROW(ExecuteSurvey(trajectory, SurveyMethod::kUnspecified, "H", 0, world, {}, Rng(3)), ConfigError);
+}
+
+// Test walks: walkers between destinations of the pool at about 1.2 m/s, a scan about every
+// 2.5 s, each logged at the true position, inside the free space; the same seed gives the same walks.
+TEST(TestWalks, PeopleWalkTheFreeSpaceAndThePhoneScansOnTheWay) {
+  OccupancyGrid map(200, 100, 0.1, Pose2d{}, OccupancyGrid::kFree);
+  for (int c = 0; c < 200; ++c) map.at({c, 0}) = map.at({c, 99}) = OccupancyGrid::kOccupied;
+  for (int r = 0; r < 100; ++r) map.at({0, r}) = map.at({199, r}) = OccupancyGrid::kOccupied;
+  const InflatedMap free = InflateMap(map);
+  Rng world_rng(4);
+  const RadioWorld world(Hall(), TwoAps(), RadioParams{}, world_rng);
+  std::vector<Point2d> pool;
+  for (int k = 0; k < 12; ++k) pool.emplace_back(1.5 + 1.5 * k, k % 2 ? 3.0 : 7.0);
+  TestWalkParams params;
+  params.walks = 3;
+  const std::vector<TestWalk> walks = GenerateTestWalks(free, pool, world, 0, params, Rng(9));
+  ASSERT_EQ(walks.size(), 3u);
+  for (const TestWalk& walk : walks) {
+    ASSERT_GT(walk.scans.size(), 4u);
+    EXPECT_NEAR(walk.scans[1].t_s - walk.scans[0].t_s, 2.5, 1.6);
+    const double moving_s = walk.duration_s - params.visits * params.pause_s;
+    EXPECT_GT(walk.length_m / moving_s, 0.7);
+    EXPECT_LT(walk.length_m / moving_s, 1.25);
+    for (const Scan& scan : walk.scans) {
+      EXPECT_TRUE(free.IsFree(*free.geometry.CellAt(scan.pose_in_map.position_m)));
+      EXPECT_FALSE(scan.readings.empty());
+    }
+  }
+  EXPECT_EQ(GenerateTestWalks(free, pool, world, 0, params, Rng(9))[1].scans, walks[1].scans);
+  params.visits = 1;
+  EXPECT_THROW(GenerateTestWalks(free, pool, world, 0, params, Rng(9)), ConfigError);
+  EXPECT_THROW(GenerateTestWalks(free, {}, world, 0, TestWalkParams{}, Rng(9)), ConfigError);
 }
 
 }  // namespace

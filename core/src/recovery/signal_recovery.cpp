@@ -142,7 +142,7 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
     const auto scans_it = scans_of_region.find(key.region);
     for (const std::size_t i : scans_it == scans_of_region.end() ? kNoScans : scans_it->second) {
       const double v = db.rssi_dbm(i, ap, key.band);
-      if (std::isfinite(v) && v > weak) {
+      if (std::isfinite(v) && (v > weak || params.map_weak_readings)) {
         x.push_back(db.locations_m()[i]);
         y.push_back(v);
       }

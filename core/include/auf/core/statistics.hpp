@@ -14,6 +14,17 @@ namespace auf {
 
 /// The median (the mean of the two middle values for an even count); 0 for no values.
 double Median(std::vector<double> values);
+/// The p-th percentile (0..100), linear interpolation between order statistics; NaN dropped;
+/// NaN for no values.
+double Percentile(std::vector<double> values, double p);
+
+/// Localization error statistics (AuF §VI-D; the IPIN convention adds p75).
+struct ErrorSummary {
+  std::size_t count = 0;
+  double mean_m = 0, median_m = 0, p75_m = 0, p80_m = 0, p95_m = 0, max_m = 0;
+};
+/// \pre no NaN (errors are distances).
+ErrorSummary SummarizeErrors(const std::vector<double>& errors_m);
 
 /// Pearson correlation over pairs where both are finite; NaN with fewer than 3 pairs.
 double PearsonR(const std::vector<double>& a, const std::vector<double>& b);

@@ -49,6 +49,10 @@ struct SignalRecoveryParams {
   bool map_reoptimise = true;
   int map_max_fit_points = 300;  ///< With map_reoptimise: ML-II on at most this many cells (0 = all).
   double border_margin_m = 1.6;
+  /// The map also fits the readings at the weak value (lost on both bands, or never recovered):
+  /// off, they are left out (a lost reading says nothing of the signal there); on, they enter as
+  /// -100 dBm, as a database without recovery holds them (the paper's no-sojourn database).
+  bool map_weak_readings = false;
   int min_map_readings = 8;      ///< Fewer: the cells' mean and variance + 4 dB^2 (none: -100 dBm, 25 dB^2).
   int threads = 1;
   void Validate() const;

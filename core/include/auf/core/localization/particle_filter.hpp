@@ -1,0 +1,68 @@
+#pragma once
+/// \file
+/// A particle filter over a walk's scans (AuF §VI-D: Bayes and KNN, each refined by a particle
+/// filter). Motion: a pedestrian at speed_mps (Gaussian spread) whose heading drifts by
+/// heading_sigma_rad per step; a move that would cross a cell that is not free in the walls map
+/// is redrawn (max_wall_retries), then the particle stays. Likelihood at a particle: the
+/// fingerprint likelihood of its nearest grid point (within lookup_radius_m; farther particles
+/// take the scan's worst value), Bayes' log-likelihood or the KNN distance as
+/// exp(-d^2 / (2 knn_sigma_db^2)), both divided by `temperature` (the AP-bands of a scan are
+/// not independent: they share the phone, the body and the shadowing, so the raw product is
+/// overconfident). Low-variance (systematic) resampling when the effective sample size drops
+/// below resample_ess_fraction. The first scan draws the particles from its posterior over the
+/// grid points, and after each resampling injection_fraction of them are redrawn from the
+/// current scan's posterior. The estimate is the particles' weighted mean after each update.
+
+#include <vector>
+
+#include "auf/core/localization/fingerprint_localizer.hpp"
+#include "auf/core/rng.hpp"
+#include "auf/core/types/occupancy_grid.hpp"
+
+namespace auf::localization {
+
+enum class PfLikelihood { kBayes, kKnn };
+
+struct ParticleFilterParams {
+  int particles = 2000;
+  double speed_mps = 1.2;            ///< Walking speed.
+  double speed_sigma_mps = 0.4;
+  double heading_sigma_rad = 0.7;    ///< Heading change per step.
+  double position_sigma_m = 0.3;     ///< Jitter per step.
+  double temperature = 4.0;          ///< Likelihood tempering (see the file comment).
+  double knn_sigma_db = 6.0;         ///< KNN likelihood: RSSI distance scale.
+  double lookup_radius_m = 1.5;      ///< Nearest grid point lookup reach.
+  double lookup_cell_m = 0.25;
+  double resample_ess_fraction = 0.5;
+  int max_wall_retries = 4;
+  double initial_sigma_m = 0.4;      ///< Spread around the first scan's sampled grid points.
+  /// Share of the particles redrawn from each scan's own posterior over the grid points after
+  /// resampling (augmented MCL), so that a filter locked on a wrong mode can recover.
+  double injection_fraction = 0.05;
+  void Validate() const;             ///< Throws ConfigError naming the field.
+};
+
+class ParticleFilter {
+ public:
+  /// `walls` may be null or empty (no constraint). \throws ConfigError for bad params.
+  ParticleFilter(const FingerprintLocalizer& localizer, const OccupancyGrid* walls, const ParticleFilterParams& params);
+
+  /// Tracks one walk: observations in time order at times t_s (seconds, non-decreasing).
+  /// \throws InputError when the sizes differ or a time goes back.
+  std::vector<Point2d> Track(const std::vector<Observation>& walk, const std::vector<double>& t_s, PfLikelihood kind,
+                             Rng rng) const;
+
+ private:
+  bool MoveIsFree(const Point2d& a, const Point2d& b) const;
+  int NearestPoint(const Point2d& p) const;
+
+  const FingerprintLocalizer& localizer_;
+  const OccupancyGrid* walls_;
+  ParticleFilterParams params_;
+  // Nearest grid point per lookup cell (-1: none within lookup_radius_m).
+  Point2d lookup_origin_ = Point2d::Zero();
+  int lookup_cols_ = 0, lookup_rows_ = 0;
+  std::vector<int> lookup_;
+};
+
+}  // namespace auf::localization

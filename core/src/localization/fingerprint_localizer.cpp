@@ -1,0 +1,156 @@
+#include "auf/core/localization/fingerprint_localizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "auf/core/error.hpp"
+
+namespace auf::localization {
+
+void LocalizerParams::Validate() const {
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw ConfigError(std::string("LocalizerParams.") + field + " = " + std::to_string(value) + ": " + rule);
+  };
+  require(knn_k >= 1, "knn_k", knn_k, "must be >= 1");
+  require(std::isfinite(not_heard_dbm), "not_heard_dbm", not_heard_dbm, "must be finite");
+  require(std::isfinite(sensitivity_dbm), "sensitivity_dbm", sensitivity_dbm, "must be finite");
+  require(min_sigma_db > 0, "min_sigma_db", min_sigma_db, "must be > 0");
+}
+
+Observation ObservationOf(const Scan& scan, std::size_t ap_count) {
+  Observation o = Observation::Constant(static_cast<Eigen::Index>(ap_count * kBandCount), std::numeric_limits<double>::quiet_NaN());
+  for (const Reading& r : scan.readings) {
+    if (!r.rssi_dbm || r.ap < 0 || static_cast<std::size_t>(r.ap) >= ap_count || !std::isfinite(*r.rssi_dbm)) continue;
+    o(static_cast<Eigen::Index>(static_cast<std::size_t>(r.ap) * kBandCount + static_cast<std::size_t>(BandIndex(r.band)))) =
+        *r.rssi_dbm;
+  }
+  return o;
+}
+
+namespace {
+
+// log Phi(z), accurate in the lower tail (erfc keeps its relative precision there).
+double LogNormalCdf(double z) { return std::log(std::max(0.5 * std::erfc(-z / std::sqrt(2.0)), 1e-300)); }
+
+}  // namespace
+
+FingerprintLocalizer::FingerprintLocalizer(const FingerprintMap& map, const LocalizerParams& params)
+    : params_(params), points_m_(map.points_m) {
+  params.Validate();
+  const std::size_t n = map.points_m.size();
+  if (n == 0) throw InputError("<fingerprint map>", 0, "points", "= 0: nothing to localize on");
+  if (map.mean_dbm.size() != n * map.ap_count * kBandCount || map.variance_db2.size() != map.mean_dbm.size()) {
+    throw InputError("<fingerprint map>", 0, "values", "do not match the points and APs");
+  }
+  for (std::size_t a = 0; a < map.ap_count; ++a) {
+    for (const Band band : kBands) {
+      bool any = false;
+      for (std::size_t g = 0; g < n && !any; ++g) any = std::isfinite(map.mean(g, a, band));
+      if (any) slots_.push_back(static_cast<Eigen::Index>(a * kBandCount + static_cast<std::size_t>(BandIndex(band))));
+    }
+  }
+  if (slots_.empty()) throw InputError("<fingerprint map>", 0, "mean_dbm", "has no AP-band with a value");
+  const auto s_count = static_cast<Eigen::Index>(slots_.size());
+  const auto p_count = static_cast<Eigen::Index>(n);
+  mean_.resize(s_count, p_count);
+  precision_.resize(s_count, p_count);
+  mean_precision_.resize(s_count, p_count);
+  heard_constant_.resize(s_count, p_count);
+  not_heard_.resize(s_count, p_count);
+  knn_mean_.resize(s_count, p_count);
+  const double half_log_2pi = 0.5 * std::log(2 * M_PI);
+  for (Eigen::Index p = 0; p < p_count; ++p) {
+    for (Eigen::Index s = 0; s < s_count; ++s) {
+      const auto slot = static_cast<std::size_t>(slots_[static_cast<std::size_t>(s)]);
+      const std::size_t at = static_cast<std::size_t>(p) * map.ap_count * kBandCount + slot;
+      double mu = map.mean_dbm[at], var = map.variance_db2[at];
+      if (!std::isfinite(mu)) mu = params.not_heard_dbm;  // a point whose region has no value
+      if (!std::isfinite(var)) var = 25.0;
+      const double sigma = std::max(std::sqrt(std::max(var, 0.0)), params.min_sigma_db);
+      mean_(s, p) = mu;
+      precision_(s, p) = 1.0 / (sigma * sigma);
+      mean_precision_(s, p) = mu / (sigma * sigma);
+      heard_constant_(s, p) = -mu * mu / (2 * sigma * sigma) - std::log(sigma) - half_log_2pi;
+      not_heard_(s, p) = LogNormalCdf((params.sensitivity_dbm - mu) / sigma);
+      knn_mean_(s, p) = std::max(mu, params.not_heard_dbm);
+    }
+  }
+  knn_mean_norm2_ = knn_mean_.colwise().squaredNorm().transpose();
+}
+
+Eigen::MatrixXd FingerprintLocalizer::Rows(const std::vector<Observation>& observations, bool fill_missing) const {
+  Eigen::MatrixXd rows(static_cast<Eigen::Index>(observations.size()), static_cast<Eigen::Index>(slots_.size()));
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    for (std::size_t s = 0; s < slots_.size(); ++s) {
+      const double v = slots_[s] < observations[i].size() ? observations[i](slots_[s]) : std::numeric_limits<double>::quiet_NaN();
+      rows(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s)) =
+          std::isfinite(v) ? v : (fill_missing ? params_.not_heard_dbm : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  return rows;
+}
+
+Eigen::MatrixXd FingerprintLocalizer::BayesLogLikelihood(const std::vector<Observation>& observations) const {
+  const Eigen::MatrixXd o = Rows(observations, false);
+  const Eigen::MatrixXd heard = o.array().isFinite().cast<double>();
+  const Eigen::MatrixXd value = o.array().isFinite().select(o, 0.0);
+  // sum_s heard [-(o - mu)^2 / (2 sigma^2) - log sigma - log(2 pi)/2] + (1 - heard) log Phi.
+  Eigen::MatrixXd ll = (value.array().square().matrix() * precision_) * -0.5;
+  ll.noalias() += value * mean_precision_;
+  ll.noalias() += heard * heard_constant_;
+  ll.noalias() += (1.0 - heard.array()).matrix() * not_heard_;
+  return ll;
+}
+
+Eigen::MatrixXd FingerprintLocalizer::KnnSquaredDistance(const std::vector<Observation>& observations) const {
+  const Eigen::MatrixXd o = Rows(observations, true);
+  Eigen::MatrixXd d2 = o * knn_mean_ * -2.0;
+  d2.colwise() += o.rowwise().squaredNorm();
+  d2.rowwise() += knn_mean_norm2_.transpose();
+  return d2.cwiseMax(0.0);
+}
+
+std::vector<Point2d> FingerprintLocalizer::Bayes(const std::vector<Observation>& observations) const {
+  const Eigen::MatrixXd ll = BayesLogLikelihood(observations);
+  std::vector<Point2d> out;
+  out.reserve(observations.size());
+  for (Eigen::Index i = 0; i < ll.rows(); ++i) {
+    Eigen::Index best = 0;
+    const double top = ll.row(i).maxCoeff(&best);
+    if (!params_.bayes_posterior_mean) {
+      out.push_back(points_m_[static_cast<std::size_t>(best)]);
+      continue;
+    }
+    Point2d sum = Point2d::Zero();
+    double weight = 0;
+    for (Eigen::Index p = 0; p < ll.cols(); ++p) {
+      const double w = std::exp(ll(i, p) - top);
+      sum += w * points_m_[static_cast<std::size_t>(p)];
+      weight += w;
+    }
+    out.push_back(sum / weight);
+  }
+  return out;
+}
+
+std::vector<Point2d> FingerprintLocalizer::Knn(const std::vector<Observation>& observations) const {
+  const Eigen::MatrixXd d2 = KnnSquaredDistance(observations);
+  const auto k = static_cast<std::size_t>(std::min<Eigen::Index>(params_.knn_k, d2.cols()));
+  std::vector<Point2d> out;
+  out.reserve(observations.size());
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(d2.cols()));
+  for (Eigen::Index i = 0; i < d2.rows(); ++i) {
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    // The K nearest, ties to the lower index (deterministic).
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+                      [&](Eigen::Index a, Eigen::Index b) { return d2(i, a) < d2(i, b) || (d2(i, a) == d2(i, b) && a < b); });
+    Point2d sum = Point2d::Zero();
+    for (std::size_t j = 0; j < k; ++j) sum += points_m_[static_cast<std::size_t>(order[j])];
+    out.push_back(sum / static_cast<double>(k));
+  }
+  return out;
+}
+
+}  // namespace auf::localization

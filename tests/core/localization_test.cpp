@@ -1,0 +1,204 @@
+#include "auf/core/localization/fingerprint_localizer.hpp"
+#include "auf/core/localization/particle_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "auf/core/error.hpp"
+#include "auf/core/rng.hpp"
+#include "auf/core/statistics.hpp"
+
+namespace auf::localization {
+namespace {
+
+// Three dual-band APs over a 20 x 10 m area, a grid every metre, log-distance means and 3 dB
+// reading deviations; the third AP's 5 GHz radio does not reach the right half.
+Point2d ApAt(int ap) { return ap == 0 ? Point2d(2, 2) : ap == 1 ? Point2d(18, 3) : Point2d(10, 9); }
+
+double MeanAt(const Point2d& p, int ap, Band band) {
+  const double d = std::max(1.0, (p - ApAt(ap)).norm());
+  return (band == Band::k2G4 ? -35.0 : -42.0) - 25.0 * std::log10(d);
+}
+
+FingerprintMap MakeMap() {
+  std::vector<Point2d> points;
+  for (int x = 0; x <= 20; ++x) {
+    for (int y = 0; y <= 10; ++y) points.emplace_back(x, y);
+  }
+  FingerprintMap map(points, std::vector<int>(points.size(), 1), 3);
+  for (std::size_t g = 0; g < points.size(); ++g) {
+    for (int a = 0; a < 3; ++a) {
+      for (const Band band : kBands) {
+        const std::size_t at = map.Offset(g, static_cast<std::size_t>(a), band);
+        map.mean_dbm[at] = (a == 2 && band == Band::k5G && points[g].x() > 10) ? -100.0 : MeanAt(points[g], a, band);
+        map.variance_db2[at] = 9.0;
+      }
+    }
+  }
+  return map;
+}
+
+Observation ObserveAt(const FingerprintMap& map, std::size_t point) {
+  Observation o(static_cast<Eigen::Index>(map.ap_count * kBandCount));
+  for (Eigen::Index s = 0; s < o.size(); ++s) {
+    const double mu = map.mean_dbm[point * map.ap_count * kBandCount + static_cast<std::size_t>(s)];
+    o(s) = mu <= -100 ? std::numeric_limits<double>::quiet_NaN() : mu;
+  }
+  return o;
+}
+
+TEST(FingerprintLocalizer, AnExactFingerprintIsFoundByBayesAndKnn) {
+  const FingerprintMap map = MakeMap();
+  LocalizerParams one;
+  one.knn_k = 1;
+  const FingerprintLocalizer localizer(map, one);
+  for (const std::size_t g : {0u, 57u, 130u, 230u}) {
+    const std::vector<Observation> o = {ObserveAt(map, g)};
+    EXPECT_EQ(localizer.Bayes(o)[0], map.points_m[g]) << g;
+    EXPECT_EQ(localizer.Knn(o)[0], map.points_m[g]) << g;
+  }
+  // K = 2 (the paper's): the mean of the point and its nearest fingerprint, within a grid step.
+  const FingerprintLocalizer two(map, LocalizerParams{});
+  EXPECT_LE((two.Knn({ObserveAt(map, 57)})[0] - map.points_m[57]).norm(), 1.0);
+}
+
+TEST(FingerprintLocalizer, MatrixScoresEqualTheDirectSums) {
+  const FingerprintMap map = MakeMap();
+  const LocalizerParams params;
+  const FingerprintLocalizer localizer(map, params);
+  Observation o = ObserveAt(map, 40);
+  o(0) += 4.0;
+  o(3) = std::numeric_limits<double>::quiet_NaN();  // AP 1 at 5 GHz not heard
+  const Eigen::MatrixXd ll = localizer.BayesLogLikelihood({o});
+  const Eigen::MatrixXd d2 = localizer.KnnSquaredDistance({o});
+  for (const std::size_t g : {3u, 40u, 200u}) {
+    double direct = 0, distance = 0;
+    for (Eigen::Index s = 0; s < o.size(); ++s) {
+      const std::size_t at = g * map.ap_count * kBandCount + static_cast<std::size_t>(s);
+      const double mu = map.mean_dbm[at], sigma = std::sqrt(map.variance_db2[at]);
+      if (std::isfinite(o(s))) {
+        direct += -0.5 * std::pow((o(s) - mu) / sigma, 2) - std::log(sigma) - 0.5 * std::log(2 * M_PI);
+      } else {
+        direct += std::log(0.5 * std::erfc(-((params.sensitivity_dbm - mu) / sigma) / std::sqrt(2.0)));
+      }
+      const double heard = std::isfinite(o(s)) ? o(s) : params.not_heard_dbm;
+      distance += std::pow(heard - std::max(mu, params.not_heard_dbm), 2);
+    }
+    EXPECT_NEAR(ll(0, static_cast<Eigen::Index>(g)), direct, 1e-6) << g;
+    EXPECT_NEAR(d2(0, static_cast<Eigen::Index>(g)), distance, 1e-6) << g;
+  }
+}
+
+TEST(FingerprintLocalizer, AMissingReadingRulesOutWhereTheApIsStrong) {
+  // Two points with the same fingerprint but for AP 2's 5 GHz radio, strong at one, absent at
+  // the other: a scan that does not hear that radio is placed at the second.
+  std::vector<Point2d> points = {Point2d(0, 0), Point2d(5, 0)};
+  FingerprintMap map(points, {1, 1}, 1);
+  for (std::size_t g = 0; g < 2; ++g) {
+    map.mean_dbm[map.Offset(g, 0, Band::k2G4)] = -60;
+    map.variance_db2[map.Offset(g, 0, Band::k2G4)] = 9;
+    map.mean_dbm[map.Offset(g, 0, Band::k5G)] = g == 0 ? -50 : -100;
+    map.variance_db2[map.Offset(g, 0, Band::k5G)] = 9;
+  }
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  Observation o(2);
+  o << -60, std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(localizer.Bayes({o})[0], points[1]);
+  o(1) = -51;
+  EXPECT_EQ(localizer.Bayes({o})[0], points[0]);
+}
+
+TEST(ParticleFilter, RefinesANoisyWalkAndIsDeterministic) {
+  const FingerprintMap map = MakeMap();
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  // A walk along y = 5 at 1.2 m/s, a scan every 2.5 s, readings with 4 dB noise.
+  Rng rng(11);
+  std::vector<Observation> walk;
+  std::vector<double> t;
+  std::vector<Point2d> truth;
+  for (int k = 0; k < 7; ++k) {
+    const Point2d p(1.0 + 3.0 * k, 5.0);
+    Observation o(6);
+    for (int a = 0; a < 3; ++a) {
+      for (const Band band : kBands) {
+        const double mu = (a == 2 && band == Band::k5G && p.x() > 10) ? -100.0 : MeanAt(p, a, band);
+        o(2 * a + BandIndex(band)) = mu <= -100 ? std::numeric_limits<double>::quiet_NaN() : mu + rng.Normal(0, 4.0);
+      }
+    }
+    walk.push_back(o);
+    t.push_back(2.5 * k);
+    truth.push_back(p);
+  }
+  ParticleFilterParams params;
+  params.particles = 1000;
+  const ParticleFilter filter(localizer, nullptr, params);
+  for (const PfLikelihood kind : {PfLikelihood::kBayes, PfLikelihood::kKnn}) {
+    const std::vector<Point2d> tracked = filter.Track(walk, t, kind, Rng(5));
+    const std::vector<Point2d> plain = kind == PfLikelihood::kBayes ? localizer.Bayes(walk) : localizer.Knn(walk);
+    std::vector<double> pf_error, plain_error;
+    for (std::size_t k = 0; k < walk.size(); ++k) {
+      pf_error.push_back((tracked[k] - truth[k]).norm());
+      plain_error.push_back((plain[k] - truth[k]).norm());
+    }
+    SCOPED_TRACE(kind == PfLikelihood::kBayes ? "bayes" : "knn");
+    EXPECT_LT(SummarizeErrors(pf_error).mean_m, SummarizeErrors(plain_error).mean_m);
+    EXPECT_LT(SummarizeErrors(pf_error).mean_m, 2.5);
+    EXPECT_EQ(filter.Track(walk, t, kind, Rng(5)), tracked);
+  }
+  EXPECT_THROW(filter.Track(walk, {0.0}, PfLikelihood::kBayes, Rng(1)), InputError);
+  std::vector<double> back = t;
+  back[3] = 0.0;
+  EXPECT_THROW(filter.Track(walk, back, PfLikelihood::kBayes, Rng(1)), InputError);
+  ParticleFilterParams bad;
+  bad.temperature = 0;
+  EXPECT_THROW(ParticleFilter(localizer, nullptr, bad), ConfigError);
+}
+
+TEST(ParticleFilter, ParticlesDoNotWalkThroughWalls) {
+  // Two rooms split by a wall at x = 10 with no door. The scans say (8, 5) three times, then
+  // (12, 5): without the wall the filter follows to the right room; with it the particles
+  // cannot cross (redrawing from the scans is off here), so the estimates stay on the left.
+  const FingerprintMap map = MakeMap();
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  OccupancyGrid walls(210, 110, 0.1, Pose2d{Point2d(-0.5, -0.5), 0.0});
+  for (int r = 0; r < 110; ++r) {
+    for (int c = 0; c < 210; ++c) walls.at({c, r}) = (c >= 103 && c <= 106) ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
+  }
+  std::vector<Observation> walk;
+  std::vector<double> t;
+  for (int k = 0; k < 6; ++k) {
+    walk.push_back(ObserveAt(map, 11 * (k < 3 ? 8 : 12) + 5));
+    t.push_back(2.5 * k);
+  }
+  ParticleFilterParams params;
+  params.particles = 400;
+  params.injection_fraction = 0;
+  const std::vector<Point2d> free_walk = ParticleFilter(localizer, nullptr, params).Track(walk, t, PfLikelihood::kBayes, Rng(3));
+  EXPECT_GT(free_walk.back().x(), 10.5);
+  for (const Point2d& p : ParticleFilter(localizer, &walls, params).Track(walk, t, PfLikelihood::kBayes, Rng(3))) {
+    EXPECT_LT(p.x(), 10.0);
+  }
+}
+
+TEST(FingerprintLocalizer, BadInputIsNamed) {
+  EXPECT_THROW(FingerprintLocalizer(FingerprintMap{}, LocalizerParams{}), InputError);
+  FingerprintMap empty_values({Point2d(0, 0)}, {1}, 2);  // every mean NaN
+  EXPECT_THROW(FingerprintLocalizer(empty_values, LocalizerParams{}), InputError);
+  LocalizerParams bad;
+  bad.knn_k = 0;
+  EXPECT_THROW(FingerprintLocalizer(MakeMap(), bad), ConfigError);
+}
+
+TEST(Statistics, ErrorSummaryAndPercentile) {
+  const ErrorSummary s = SummarizeErrors({1, 2, 3, 4, 10});
+  EXPECT_EQ(s.count, 5u);
+  EXPECT_DOUBLE_EQ(s.mean_m, 4.0);
+  EXPECT_DOUBLE_EQ(s.median_m, 3.0);
+  EXPECT_DOUBLE_EQ(s.p80_m, 5.2);  // between 4 and 10 at rank 3.2
+  EXPECT_DOUBLE_EQ(s.max_m, 10.0);
+  EXPECT_TRUE(std::isnan(Percentile({}, 50)));
+}
+
+}  // namespace
+}  // namespace auf::localization
