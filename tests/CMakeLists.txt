@@ -40,3 +40,5 @@ target_link_libraries(auf_bench_io PRIVATE auf_core auf_robot benchmark::benchma
 add_executable(auf_bench_segmentation bench/segmentation_bench.cpp)
 target_link_libraries(auf_bench_segmentation PRIVATE auf_core auf_robot benchmark::benchmark)
 target_compile_definitions(auf_bench_segmentation PRIVATE AUF_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+add_executable(auf_bench_localization bench/localization_bench.cpp)
+target_link_libraries(auf_bench_localization PRIVATE auf_core benchmark::benchmark)

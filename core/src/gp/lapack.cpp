@@ -1,5 +1,6 @@
 #include "gp/lapack.hpp"
 
+#include <algorithm>
 #include <mutex>
 
 #include "auf/core/error.hpp"
@@ -7,6 +8,8 @@
 extern "C" {
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
 void openblas_set_num_threads(int threads);
 }
 
@@ -36,6 +39,21 @@ void InverseFromCholesky(Eigen::MatrixXd& a) {
   dpotri_("L", &n, a.data(), &n, &info);
   AUF_CHECK(info == 0) << "dpotri failed (" << info << ") on a factor that dpotrf accepted";
   a.triangularView<Eigen::StrictlyUpper>() = a.transpose();
+}
+
+void MultiplyAdd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c, double alpha, double beta) {
+  SingleThreaded();
+  AUF_CHECK(a.cols() == b.rows()) << "product of " << a.rows() << " x " << a.cols() << " and " << b.rows() << " x " << b.cols();
+  if (beta == 0.0) c.resize(a.rows(), b.cols());
+  AUF_CHECK(c.rows() == a.rows() && c.cols() == b.cols()) << "result " << c.rows() << " x " << c.cols();
+  const int m = static_cast<int>(a.rows()), n = static_cast<int>(b.cols()), k = static_cast<int>(a.cols());
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    c *= beta;
+    return;
+  }
+  const int lda = std::max(1, m), ldb = std::max(1, k), ldc = std::max(1, m);
+  dgemm_("N", "N", &m, &n, &k, &alpha, a.data(), &lda, b.data(), &ldb, &beta, c.data(), &ldc);
 }
 
 }  // namespace auf::gp::detail

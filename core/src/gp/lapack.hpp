@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// Private: the two LAPACK routines the GP needs, through OpenBLAS (single-threaded: auf runs
-/// its independent GP tasks in parallel itself).
+/// Private: the BLAS and LAPACK routines core needs, through OpenBLAS (single-threaded: auf runs
+/// its independent GP tasks in parallel itself): the GP's factorisation and inverse, and the
+/// localizers' matrix products (OpenBLAS picks the CPU's widest kernels at run time, which the
+/// portable build of Eigen's own product cannot).
 
 #include <Eigen/Core>
 
@@ -14,5 +16,8 @@ bool CholeskyInPlace(Eigen::MatrixXd& a);
 /// From a Cholesky factor in the lower triangle (CholeskyInPlace), the lower triangle of the
 /// inverse (dpotri); the upper triangle is then mirrored so `a` holds the full inverse.
 void InverseFromCholesky(Eigen::MatrixXd& a);
+
+/// c = alpha a b + beta c (dgemm). \pre the shapes agree; c is resized when beta == 0.
+void MultiplyAdd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c, double alpha, double beta);
 
 }  // namespace auf::gp::detail

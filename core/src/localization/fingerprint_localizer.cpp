@@ -6,6 +6,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "gp/lapack.hpp"
 
 namespace auf::localization {
 
@@ -78,6 +79,8 @@ FingerprintLocalizer::FingerprintLocalizer(const FingerprintMap& map, const Loca
     }
   }
   knn_mean_norm2_ = knn_mean_.colwise().squaredNorm().transpose();
+  heard_minus_not_heard_ = heard_constant_ - not_heard_;
+  not_heard_sum_ = not_heard_.colwise().sum();
 }
 
 Eigen::MatrixXd FingerprintLocalizer::Rows(const std::vector<Observation>& observations, bool fill_missing) const {
@@ -96,17 +99,20 @@ Eigen::MatrixXd FingerprintLocalizer::BayesLogLikelihood(const std::vector<Obser
   const Eigen::MatrixXd o = Rows(observations, false);
   const Eigen::MatrixXd heard = o.array().isFinite().cast<double>();
   const Eigen::MatrixXd value = o.array().isFinite().select(o, 0.0);
-  // sum_s heard [-(o - mu)^2 / (2 sigma^2) - log sigma - log(2 pi)/2] + (1 - heard) log Phi.
-  Eigen::MatrixXd ll = (value.array().square().matrix() * precision_) * -0.5;
-  ll.noalias() += value * mean_precision_;
-  ll.noalias() += heard * heard_constant_;
-  ll.noalias() += (1.0 - heard.array()).matrix() * not_heard_;
+  // sum_s heard [-(o - mu)^2 / (2 sigma^2) - log sigma - log(2 pi)/2] + (1 - heard) log Phi,
+  // with (1 - heard) log Phi = log Phi - heard log Phi: three products and a per-point constant.
+  Eigen::MatrixXd ll;
+  gp::detail::MultiplyAdd(value.array().square().matrix(), precision_, ll, -0.5, 0.0);
+  gp::detail::MultiplyAdd(value, mean_precision_, ll, 1.0, 1.0);
+  gp::detail::MultiplyAdd(heard, heard_minus_not_heard_, ll, 1.0, 1.0);
+  ll.rowwise() += not_heard_sum_;
   return ll;
 }
 
 Eigen::MatrixXd FingerprintLocalizer::KnnSquaredDistance(const std::vector<Observation>& observations) const {
   const Eigen::MatrixXd o = Rows(observations, true);
-  Eigen::MatrixXd d2 = o * knn_mean_ * -2.0;
+  Eigen::MatrixXd d2;
+  gp::detail::MultiplyAdd(o, knn_mean_, d2, -2.0, 0.0);
   d2.colwise() += o.rowwise().squaredNorm();
   d2.rowwise() += knn_mean_norm2_.transpose();
   return d2.cwiseMax(0.0);

@@ -69,6 +69,8 @@ class FingerprintLocalizer {
   Eigen::MatrixXd mean_precision_;   ///< mu / sigma^2
   Eigen::MatrixXd heard_constant_;   ///< -mu^2 / (2 sigma^2) - log(sigma) - log(2 pi) / 2
   Eigen::MatrixXd not_heard_;        ///< log Phi((sensitivity - mu) / sigma)
+  Eigen::MatrixXd heard_minus_not_heard_;  ///< heard_constant_ - not_heard_
+  Eigen::RowVectorXd not_heard_sum_;       ///< per point: sum over slots of not_heard_
   Eigen::MatrixXd knn_mean_;         ///< mu floored at not_heard_dbm
   Eigen::VectorXd knn_mean_norm2_;   ///< per point
 };
