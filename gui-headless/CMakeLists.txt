@@ -4,6 +4,7 @@ add_library(auf_app
   src/pipeline.cpp
   src/recover_command.cpp
   src/recovery_stage.cpp
+  src/localization_stage.cpp
   src/authors_command.cpp
   src/segment_command.cpp
 )

@@ -2,15 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 #include <tuple>
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/scan_logs.hpp"
+#include "auf/core/statistics.hpp"
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "io_util.hpp"
+#include "localization_stage.hpp"
 #include "run_commit.hpp"
 
 namespace auf::gui {
@@ -41,6 +44,32 @@ ScanKey KeyOf(const Scan& s) {
 std::optional<double> ValueOf(const Scan& scan, int ap, Band band) {
   const Reading* r = scan.Find(ap, band);
   return r ? r->rssi_dbm : std::nullopt;
+}
+
+// The authors' localization errors: one column (pure_wifi: the error) or two (particle_fusion:
+// dx, dy; error = hypot, as their local_performance.py computes it).
+std::vector<double> ReadAuthorsErrors(const std::filesystem::path& path) {
+  std::istringstream in(ReadBinaryFile(path));
+  std::vector<double> errors;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    std::vector<double> values;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (end == cell.c_str() || !std::isfinite(v)) throw InputError(path.string(), number, "error", "= '" + cell + "': not a number");
+      values.push_back(v);
+    }
+    if (values.size() == 1) errors.push_back(std::abs(values[0]));
+    else if (values.size() == 2) errors.push_back(std::hypot(values[0], values[1]));
+    else throw InputError(path.string(), number, "columns", "= " + std::to_string(values.size()) + ": expected 1 (error) or 2 (dx, dy)");
+  }
+  return errors;
 }
 
 }  // namespace
@@ -134,6 +163,51 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
                         {"rmse_db", std::sqrt(ap_squared / static_cast<double>(std::max<std::size_t>(n, 1)))}});
     }
   }
+  // The test walk localized on the maps of each database (not-heard radios as -100 dBm).
+  nlohmann::json localization = nlohmann::json::object(), localization_errors = nlohmann::json::object();
+  {
+    const ScanLog test = ReadWide(site / "test" / "survey0.csv", bssids, false);
+    const ScanLog sojourn = ReadWide(site / "sojourn" / "survey0.csv", bssids, false);
+    recovery::SignalRecoveryParams map_params = request.params;
+    map_params.map_weak_readings = true;
+    const double weak = map_params.lost.both_lost_dbm;
+    auto map_of = [&](const FingerprintDatabase& db, const std::vector<recovery::DetectionTask>& warm) {
+      return recovery::FitFingerprintMap(db, std::vector<int>(db.location_count(), 0), survey.aps, input.grid_m,
+                                         input.region_of_grid, map_params, warm);
+    };
+    const FingerprintMap raw = map_of(WithNotHeardAsWeak(input.survey, survey.aps, weak), result.detection);
+    const FingerprintMap lost = map_of(result.after_lost, result.detection);
+    const FingerprintMap abnormal = map_of(result.recovered, result.detection);
+    const FingerprintMap baseline = map_of(WithNotHeardAsWeak(DatabaseFromScans(sojourn.scans, aps), survey.aps, weak), {});
+    robot::TestWalk walk;
+    walk.scans = test.scans;
+    localization::ParticleFilterParams pf;
+    pf.speed_mps = request.walk_speed_mps;
+    pf.speed_sigma_mps = request.walk_speed_mps;  // from standing to twice the speed
+    const std::vector<Localized> localized =
+        LocalizeWalks(nullptr, {walk}, {{"raw", &raw}, {"lost_recovered", &lost}, {"abnormal_recovered", &abnormal}, {"baseline", &baseline}},
+                      aps, localization::LocalizerParams{}, pf, Rng(1));
+    // The authors' files for the same database: survey0 raw, recover0 lost-recovered, recover1
+    // (with their resurvey) beside auf's abnormal-recovered (no resurvey here), sojourn baseline.
+    const std::map<std::string, std::string> theirs_of = {
+        {"raw", "survey0"}, {"lost_recovered", "recover0"}, {"abnormal_recovered", "recover1"}, {"baseline", "sojourn"}};
+    for (const Localized& l : localized) {
+      const ErrorSummary mine = SummarizeErrors(l.errors_m);
+      nlohmann::json entry = {{"auf", {{"mean_m", mine.mean_m}, {"median_m", mine.median_m}, {"p80_m", mine.p80_m},
+                                       {"max_m", mine.max_m}, {"scans", mine.count}}}};
+      const bool pf_algorithm = l.algorithm.size() > 3 && l.algorithm.compare(l.algorithm.size() - 3, 3, "_pf") == 0;
+      const std::string family = pf_algorithm ? l.algorithm.substr(0, l.algorithm.size() - 3) : l.algorithm;
+      const std::filesystem::path file = site / "local_result" / (pf_algorithm ? "particle_fusion" : "pure_wifi") /
+                                         (theirs_of.at(l.database) + "_" + family + ".csv");
+      if (std::filesystem::exists(file)) {
+        const ErrorSummary authors = SummarizeErrors(ReadAuthorsErrors(file));
+        entry["authors"] = {{"mean_m", authors.mean_m}, {"median_m", authors.median_m}, {"p80_m", authors.p80_m},
+                            {"max_m", authors.max_m}, {"scans", authors.count}, {"file", file.filename().string()}};
+      }
+      localization[l.database][l.algorithm] = entry;
+      localization_errors[l.database][l.algorithm] = l.errors_m;
+    }
+  }
   return {{"site", site.filename().string()},
           {"scans", survey.scans.size()},
           {"abnormal", {{"auf", ours}, {"authors", theirs.size()}, {"both", both},
@@ -145,7 +219,9 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
           {"map", {{"grid_points", map.scans.size()},
                    {"rmse_vs_authors_db", map_count ? std::sqrt(map_squared / static_cast<double>(map_count)) : 0.0},
                    {"per_ap", per_ap}}},
-          {"map_values", {{"auf", auf_values}, {"authors", authors_values}}}};
+          {"map_values", {{"auf", auf_values}, {"authors", authors_values}}},
+          {"localization", localization},
+          {"localization_errors", localization_errors}};
 }
 
 std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest>& sites, const std::filesystem::path& out_dir) {
@@ -174,6 +250,13 @@ std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest
     metrics.Set(prefix + ".lost_rmse_vs_authors_db", site["lost_recovery"]["rmse_vs_authors_db"].get<double>());
     metrics.Set(prefix + ".map_rmse_vs_authors_db", site["map"]["rmse_vs_authors_db"].get<double>());
     metrics.Set("compute.authors." + name + "_s", seconds);
+    for (const auto& [database, algorithms] : site["localization_errors"].items()) {
+      for (const auto& [algorithm, errors] : algorithms.items()) {
+        Localized l{database, algorithm, {}, {}, errors.get<std::vector<double>>()};
+        RecordLocalization(writer, name, l);
+      }
+    }
+    site.erase("localization_errors");
     writer.RecordTiming("authors." + name, seconds);
     all.push_back(std::move(site));
   }

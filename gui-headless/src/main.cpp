@@ -221,6 +221,9 @@ int main(int argc, char** argv) {
   std::string authors_ap_list, authors_out;
   recover_authors->add_option("site", authors_sites, "Site folder(s) (resurveyed/, fingerprint_map/, candidate.csv)")->required();
   recover_authors->add_option("--ap-list", authors_ap_list, "AP.txt: the 2N BSSIDs in column order")->required();
+  recover_authors->add_option("--walk-speed", authors_request.walk_speed_mps,
+                              "The test walk's speed for the particle filter's motion model, m/s")
+      ->capture_default_str();
   recover_authors->add_option("--out", authors_out,
                               "Run folder to write with the comparison's report (default: print the comparison as JSON)");
 
@@ -338,7 +341,8 @@ int main(int argc, char** argv) {
         nlohmann::json all = nlohmann::json::array();
         for (const auto& site : sites) {
           all.push_back(auf::gui::CompareWithAuthors(site));
-          all.back().erase("map_values");  // thousands of numbers, for the report's scatter
+          all.back().erase("map_values");  // thousands of numbers, for the report's figures
+          all.back().erase("localization_errors");
         }
         std::cout << (all.size() == 1 ? all[0] : all).dump(1) << "\n";
       }

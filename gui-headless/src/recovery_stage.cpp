@@ -12,10 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "auf/core/error.hpp"
+#include "localization_stage.hpp"
 #include "auf/core/gp/gaussian_process.hpp"
 #include "auf/core/io/atomic_file.hpp"
-#include "auf/core/localization/fingerprint_localizer.hpp"
-#include "auf/core/localization/particle_filter.hpp"
 #include "auf/core/statistics.hpp"
 #include "auf/core/recovery/signal_recovery.hpp"
 #include "auf/robot/coverage/coverage_planner.hpp"
@@ -69,19 +68,6 @@ std::vector<std::vector<const Scan*>> ScansOfStops(const robot::Trajectory& traj
     if (it != starts.begin()) out[static_cast<std::size_t>(it - starts.begin() - 1)].push_back(&scan);
   }
   return out;
-}
-
-/// The database as a fingerprint holds it without recovery: each radio not heard is the weak
-/// value (kFilledWeak), as the raw no-sojourn database and the baseline's stops have it.
-FingerprintDatabase WithNotHeardAsWeak(FingerprintDatabase db, const ApTable& aps, double weak_dbm) {
-  for (std::size_t i = 0; i < db.location_count(); ++i) {
-    for (std::size_t a = 0; a < aps.size(); ++a) {
-      for (const Band band : kBands) {
-        if (aps[a].HasBand(band) && db.provenance(i, a, band) == Provenance::kLost) db.Set(i, a, band, weak_dbm, Provenance::kFilledWeak);
-      }
-    }
-  }
-  return db;
 }
 
 bool Flagged(Provenance p) {
@@ -240,68 +226,24 @@ void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable
   WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_recovery_maps.json"), doc.dump() + "\n");
 }
 
-/// Localization of test walks on each database's GP map (paper §VI-D, Figs. 11-13): KNN and
-/// Bayes, each alone and refined by the particle filter; the localization.* metrics, the error
-/// samples in run.sqlite, and floors/NAME_localization.json (truth and estimates of the AuF
-/// database's Bayes+PF, for the error map).
+/// The pipeline's localization: LocalizeWalks, then the localization.* metrics, the error samples
+/// in run.sqlite, and floors/NAME_localization.json (truth and estimates of the AuF database's
+/// Bayes+PF, for the error map).
 void LocalizeFloor(RunWriter& writer, const std::string& name, const OccupancyGrid& walls,
                    const std::vector<robot::TestWalk>& walks,
                    const std::vector<std::pair<std::string, const FingerprintMap*>>& maps, std::size_t ap_count,
                    const RecoveryStageParams& params, Rng rng) {
+  const std::vector<Localized> localized =
+      LocalizeWalks(&walls, walks, maps, ap_count, params.localizer, params.particle_filter, rng);
+  if (localized.empty()) return;
   Metrics& metrics = writer.metrics();
-  std::vector<std::vector<localization::Observation>> observations(walks.size());
-  std::vector<std::vector<double>> times(walks.size());
-  std::vector<Point2d> truth;
-  for (std::size_t w = 0; w < walks.size(); ++w) {
-    for (const Scan& scan : walks[w].scans) {
-      observations[w].push_back(localization::ObservationOf(scan, ap_count));
-      times[w].push_back(scan.t_s);
-      truth.push_back(scan.pose_in_map.position_m);
-    }
-  }
-  if (truth.empty()) return;
-  metrics.Set("localization." + name + ".test_scans", static_cast<double>(truth.size()));
+  metrics.Set("localization." + name + ".test_scans", static_cast<double>(localized.front().truth_m.size()));
   metrics.Set("localization." + name + ".test_walks", static_cast<double>(walks.size()));
-  nlohmann::json error_map;
-  for (const auto& [database, map] : maps) {
-    const localization::FingerprintLocalizer localizer(*map, params.localizer);
-    const localization::ParticleFilter filter(localizer, &walls, params.particle_filter);
-    std::map<std::string, std::vector<Point2d>> estimates;
-    for (std::size_t w = 0; w < walks.size(); ++w) {
-      auto append = [&](const std::string& algorithm, const std::vector<Point2d>& points) {
-        auto& all = estimates[algorithm];
-        all.insert(all.end(), points.begin(), points.end());
-      };
-      append("knn", localizer.Knn(observations[w]));
-      append("bayes", localizer.Bayes(observations[w]));
-      const std::string walk = "/walk" + std::to_string(w);
-      append("knn_pf", filter.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn")));
-      append("bayes_pf",
-             filter.Track(observations[w], times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes")));
+  for (const Localized& l : localized) {
+    RecordLocalization(writer, name, l);
+    if (l.database == "auf" && l.algorithm == "bayes_pf") {
+      WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_localization.json"), ErrorMapJson(l).dump() + "\n");
     }
-    for (const auto& [algorithm, points] : estimates) {
-      ErrorSamples samples{name, database, algorithm, {}};
-      for (std::size_t i = 0; i < points.size(); ++i) samples.errors_m.push_back((points[i] - truth[i]).norm());
-      const ErrorSummary s = SummarizeErrors(samples.errors_m);
-      const std::string prefix = "localization." + name + "." + database + "." + algorithm;
-      metrics.Set(prefix + ".mean_m", s.mean_m);
-      metrics.Set(prefix + ".median_m", s.median_m);
-      metrics.Set(prefix + ".p80_m", s.p80_m);
-      metrics.Set(prefix + ".p95_m", s.p95_m);
-      metrics.Set(prefix + ".max_m", s.max_m);
-      writer.database().WriteErrorSamples(samples);
-      if (database == "auf" && algorithm == "bayes_pf") {
-        nlohmann::json t = nlohmann::json::array(), e = nlohmann::json::array();
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          t.push_back({std::round(truth[i].x() * 100) / 100, std::round(truth[i].y() * 100) / 100});
-          e.push_back({std::round(points[i].x() * 100) / 100, std::round(points[i].y() * 100) / 100});
-        }
-        error_map = {{"database", database}, {"algorithm", algorithm}, {"truth_m", t}, {"estimate_m", e}};
-      }
-    }
-  }
-  if (!error_map.is_null()) {
-    WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_localization.json"), error_map.dump() + "\n");
   }
 }
 

@@ -24,11 +24,12 @@ struct DatabaseStyle {
   const char* label;
 };
 // In the paper's order, one colour each throughout.
-constexpr DatabaseStyle kDatabases[] = {{"raw", "no sojourn, raw"},
-                                        {"lost_recovered", "lost-signal recovery"},
-                                        {"abnormal_recovered", "abnormal recovery (before resurvey)"},
+// Short legend labels; the captions and the table say what each database is.
+constexpr DatabaseStyle kDatabases[] = {{"raw", "raw"},
+                                        {"lost_recovered", "lost rec."},
+                                        {"abnormal_recovered", "abnormal rec."},
                                         {"auf", "AuF"},
-                                        {"baseline", "baseline (sojourn)"}};
+                                        {"baseline", "baseline"}};
 
 render::Rgba ColourOf(const std::string& database) {
   for (std::size_t k = 0; k < std::size(kDatabases); ++k) {
@@ -60,8 +61,8 @@ std::vector<Panel> CdfPanels(const std::string& figure, const std::string& floor
     spec.y.min = 0.0;
     spec.y.max = 1.0;
     spec.width_px = 540;
-    spec.height_px = 420;
-    spec.legend = render::LegendPosition::kBottomRight;
+    spec.height_px = 440;
+    spec.legend = render::LegendPosition::kBest;
     double longest = 0;
     for (const std::string& database : databases) {
       for (const bool pf : {false, true}) {
@@ -102,8 +103,13 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
       for (Panel& p : panels) to.push_back(std::move(p));
     };
     add(lost, CdfPanels("cdf-lost", floor, samples, {"raw", "lost_recovered"}));
-    add(abnormal, CdfPanels("cdf-abnormal", floor, samples, {"lost_recovered", "auf"}));
-    add(baseline, CdfPanels("cdf-baseline", floor, samples, {"raw", "auf", "baseline"}));
+    // A run without the resurvey (the authors' surveys) has no "auf" database: its final one is
+    // the abnormal-recovered.
+    const bool resurveyed = samples.count({"auf", "knn"}) > 0;
+    add(abnormal, CdfPanels("cdf-abnormal", floor, samples,
+                            resurveyed ? std::vector<std::string>{"lost_recovered", "abnormal_recovered", "auf"}
+                                       : std::vector<std::string>{"lost_recovered", "abnormal_recovered"}));
+    add(baseline, CdfPanels("cdf-baseline", floor, samples, {"raw", resurveyed ? "auf" : "abnormal_recovered", "baseline"}));
     for (const DatabaseStyle& d : kDatabases) {
       for (const char* algorithm : algorithms) {
         const auto it = samples.find({d.name, algorithm});
@@ -143,9 +149,14 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
     arrows.push_back({floor + " error map", "error-map-" + floor, render::RenderMapView(spec), std::nullopt});
   }
   table << "</tbody></table><p class=\"tablecaption\"><b>fig-table-localization.</b> Localization errors of the test "
-        << "walks per floor, database and algorithm (PF: refined by the particle filter).</p></div>\n";
+        << "walks per floor, database and algorithm (PF: refined by the particle filter). Databases: raw = the survey "
+        << "without sojourn as logged (not heard = -100 dBm); lost rec. = after lost-signal recovery; abnormal rec. = "
+        << "after abnormal-signal recovery by the GP (before any resurvey); AuF = after the resurvey; baseline = the "
+        << "survey with sojourn.</p></div>\n";
   sink.AddHtml("table-localization", table.str());
-  const std::string walks = "Test walks through the surveyed area at about 1.2 m/s, a phone scan every 2.5 s, on day 0.";
+  const std::string walks = run.manifest.value("job", "") == "authors"
+                                ? "The AuF authors' test walk of each site (their robot, a scan every 5-6 s)."
+                                : "Test walks through the surveyed area at about 1.2 m/s, a phone scan every 2.5 s, on day 0.";
   if (!lost.empty()) sink.Add("cdf-lost-recovery", lost, walks);
   if (!abnormal.empty()) sink.Add("cdf-abnormal-recovery", abnormal, walks);
   if (!baseline.empty()) sink.Add("cdf-vs-baseline", baseline, walks);

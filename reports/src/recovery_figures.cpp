@@ -193,6 +193,39 @@ void AddAuthorsFigures(const RunFolder& run, FigureSink& sink) {
         << "band (recover0.csv) and auf's values for them, their abnormal flags (outlier0.csv) beside auf's, and the GP map "
         << "against theirs (fingerprint_map/recover0_mean.csv, both floored at -90 dBm).</p></div>\n";
   sink.AddHtml("table-authors", table.str());
+  // Localization of the authors' test walk: auf's errors beside theirs, per database and algorithm.
+  std::ostringstream loc;
+  loc << "<div id=\"fig-table-authors-localization\"><table><thead><tr><th>site</th><th>database</th><th>algorithm</th>"
+      << "<th class=\"num\">auf mean [m]</th><th class=\"num\">auf median [m]</th><th class=\"num\">auf max [m]</th>"
+      << "<th class=\"num\">authors mean [m]</th><th class=\"num\">authors median [m]</th><th class=\"num\">authors max [m]</th>"
+      << "<th>authors' file</th></tr></thead><tbody>";
+  bool any_localization = false;
+  for (const nlohmann::json& site : sites) {
+    if (!site.contains("localization")) continue;
+    for (const auto& [database, algorithms] : site["localization"].items()) {
+      for (const auto& [algorithm, entry] : algorithms.items()) {
+        any_localization = true;
+        const nlohmann::json& a = entry["auf"];
+        loc << "<tr><td>" << HtmlEscape(site.value("site", "?")) << "</td><td>" << HtmlEscape(database) << "</td><td>"
+            << HtmlEscape(algorithm) << "</td><td class=\"num\">" << number(a["mean_m"], 2) << "</td><td class=\"num\">"
+            << number(a["median_m"], 2) << "</td><td class=\"num\">" << number(a["max_m"], 2) << "</td>";
+        if (entry.contains("authors")) {
+          const nlohmann::json& t = entry["authors"];
+          loc << "<td class=\"num\">" << number(t["mean_m"], 2) << "</td><td class=\"num\">" << number(t["median_m"], 2)
+              << "</td><td class=\"num\">" << number(t["max_m"], 2) << "</td><td>" << HtmlEscape(t.value("file", "")) << "</td>";
+        } else {
+          loc << "<td class=\"num\">\u2013</td><td class=\"num\">\u2013</td><td class=\"num\">\u2013</td><td></td>";
+        }
+        loc << "</tr>";
+      }
+    }
+  }
+  loc << "</tbody></table><p class=\"tablecaption\"><b>fig-table-authors-localization.</b> The authors' test walk "
+      << "(test/survey0.csv) localized by auf on the GP maps of each database, beside the authors' own results for the "
+      << "same database (local_result/pure_wifi without, particle_fusion with their particle filter, error = hypot(dx, dy)). "
+      << "auf's filter has WiFi and a walking model only; the authors' recover1 includes their resurvey, which auf's "
+      << "abnormal_recovered (GP predictions, no resurvey possible here) stands beside.</p></div>\n";
+  if (any_localization) sink.AddHtml("table-authors-localization", loc.str());
   if (!panels.empty()) {
     sink.Add("authors-map", panels, "Points on the dashed line agree; both maps are floored at -90 dBm as the authors' are.");
   }

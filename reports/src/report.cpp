@@ -63,6 +63,7 @@ constexpr FigureInfo kFigures[] = {
     {"table-time-energy", "time-energy", "Survey time and energy per component, AuF vs baseline (paper Tables 1-2).", "survey execution"},
     {"table-compute", "compute", "Computation time per stage.", ""},
     {"table-authors", "real-data", "auf's signal recovery on the AuF authors' own robot surveys against their outputs: recovered lost readings, abnormal flags and the GP map.", "the comparison with the authors (auf recover-authors --out)"},
+    {"table-authors-localization", "real-data", "The authors' test walk localized by auf on each database's map, beside the authors' own results.", "the comparison with the authors (auf recover-authors --out)"},
     {"authors-map", "real-data", "auf's GP map against the authors' at their grid points, every AP and band.", "the comparison with the authors (auf recover-authors --out)"},
 };
 

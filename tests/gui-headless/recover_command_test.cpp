@@ -135,6 +135,17 @@ TEST(RecoverAuthors, RunsOnTheAuthorsSurveysAndComparesWithTheirOutputs) {
     EXPECT_LT(j["map"]["rmse_vs_authors_db"].get<double>(), 10.0);
     EXPECT_EQ(j["map_values"]["auf"].size(), j["map_values"]["authors"].size());
     EXPECT_GT(j["map_values"]["auf"].size(), 1000u);
+    // The test walk localized on every database, beside the authors' own results where they have
+    // the database: auf's WiFi-only Bayes is within reach of their WiFi-only Bayes.
+    for (const char* database : {"raw", "lost_recovered", "abnormal_recovered", "baseline"}) {
+      for (const char* algorithm : {"knn", "bayes", "knn_pf", "bayes_pf"}) {
+        const auto& entry = j["localization"][database][algorithm];
+        EXPECT_GT(entry["auf"]["scans"].get<int>(), 80) << database << " " << algorithm;
+        EXPECT_TRUE(entry.contains("authors")) << database << " " << algorithm;
+      }
+    }
+    const auto& bayes = j["localization"]["lost_recovered"]["bayes"];
+    EXPECT_LT(bayes["auf"]["mean_m"].get<double>(), 1.2 * bayes["authors"]["mean_m"].get<double>());
   }
   // As a run folder: the metrics and the report's section on the authors' surveys.
   test::TempDir dir;
@@ -147,6 +158,10 @@ TEST(RecoverAuthors, RunsOnTheAuthorsSurveysAndComparesWithTheirOutputs) {
   const std::string html = test::ReadText(dir / "authors" / "report.html");
   EXPECT_NE(html.find("id=\"fig-table-authors\""), std::string::npos);
   EXPECT_NE(html.find("<figure id=\"fig-authors-map\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"fig-table-authors-localization\""), std::string::npos);
+  EXPECT_NE(html.find("<figure id=\"fig-cdf-vs-baseline\""), std::string::npos);
+  EXPECT_GT(run.metrics.Get("localization.3F_square.baseline.bayes.mean_m").value_or(0), 0.0);
+  EXPECT_EQ(run.database->ReadErrorSamples().size(), 2u * 4u * 4u);
   EXPECT_TRUE(std::filesystem::exists(dir / "authors" / "figures" / "authors-map-3F_corridor.png"));
 }
 

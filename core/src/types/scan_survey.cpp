@@ -138,4 +138,16 @@ FingerprintDatabase DatabaseFromStops(const std::vector<Point2d>& stops_m,
   return db;
 }
 
+FingerprintDatabase WithNotHeardAsWeak(FingerprintDatabase db, const ApTable& aps, double weak_dbm) {
+  AUF_CHECK(db.ap_count() == aps.size()) << db.ap_count() << " APs in the database, " << aps.size() << " in the table";
+  for (std::size_t i = 0; i < db.location_count(); ++i) {
+    for (std::size_t a = 0; a < aps.size(); ++a) {
+      for (const Band band : kBands) {
+        if (aps[a].HasBand(band) && db.provenance(i, a, band) == Provenance::kLost) db.Set(i, a, band, weak_dbm, Provenance::kFilledWeak);
+      }
+    }
+  }
+  return db;
+}
+
 }  // namespace auf

@@ -19,14 +19,21 @@ struct AuthorsComparisonRequest {
   std::filesystem::path site_dir;   ///< resurveyed/, fingerprint_map/, candidate.csv.
   std::filesystem::path ap_list;    ///< AP.txt: 2N BSSIDs in column order.
   recovery::SignalRecoveryParams params;
+  /// The test walk's localization (test/survey0.csv against the maps of the raw, lost-recovered,
+  /// abnormal-recovered and sojourn databases); the particle filter's walking speed is the test
+  /// walk's (the authors' robot drove at about 0.45 m/s, standing in between).
+  double walk_speed_mps = 0.45;
 };
 
 /// \throws IoError, InputError naming the file and field. The result's "map_values" holds both
-/// maps' means, all APs and bands pooled, where either is above -90 dBm (for the scatter).
+/// maps' means, all APs and bands pooled, where either is above -90 dBm (for the scatter);
+/// "localization" auf's error statistics per database and algorithm beside the authors' own
+/// (local_result/, where they have the database), "localization_errors" auf's error per scan.
 nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request);
 
 /// `--out RUN`: the comparison of every site as a run folder with its report (the section on the
-/// authors' surveys): studies/authors.json, metrics authors.SITE.{scans, abnormal_auf,
+/// authors' surveys): studies/authors.json, the error samples and localization.SITE.DB.ALGO.*
+/// metrics of the test walk, metrics authors.SITE.{scans, abnormal_auf,
 /// abnormal_authors, abnormal_both, lost_recovered_auf, lost_recovered_authors,
 /// lost_rmse_vs_authors_db, map_rmse_vs_authors_db}, and the input files hashed in the manifest.
 /// \throws as CompareWithAuthors; nothing is left under `out_dir` then.

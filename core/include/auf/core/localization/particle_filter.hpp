@@ -29,7 +29,7 @@ struct ParticleFilterParams {
   double speed_sigma_mps = 0.4;
   double heading_sigma_rad = 0.7;    ///< Heading change per step.
   double position_sigma_m = 0.3;     ///< Jitter per step.
-  double temperature = 4.0;          ///< Likelihood tempering (see the file comment).
+  double temperature = 2.0;          ///< Likelihood tempering (see the file comment).
   double knn_sigma_db = 6.0;         ///< KNN likelihood: RSSI distance scale.
   double lookup_radius_m = 1.5;      ///< Nearest grid point lookup reach.
   double lookup_cell_m = 0.25;

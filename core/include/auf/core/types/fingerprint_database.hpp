@@ -76,4 +76,9 @@ FingerprintDatabase DatabaseFromScans(const std::vector<Scan>& scans, std::size_
 FingerprintDatabase DatabaseFromStops(const std::vector<Point2d>& stops_m,
                                       const std::vector<std::vector<const Scan*>>& scans_of_stop, std::size_t ap_count);
 
+/// The database as a fingerprint holds it without recovery: every radio of `aps` not heard
+/// (provenance lost) takes `weak_dbm` with provenance filled-weak, as the raw no-sojourn database
+/// and a baseline stop's fingerprint have it. \pre db.ap_count() == aps.size().
+FingerprintDatabase WithNotHeardAsWeak(FingerprintDatabase db, const ApTable& aps, double weak_dbm);
+
 }  // namespace auf
