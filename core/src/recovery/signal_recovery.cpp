@@ -23,6 +23,7 @@ void SignalRecoveryParams::Validate() const {
   };
   require(match_radius_m > 0, "match_radius_m", match_radius_m, "must be > 0");
   require(border_margin_m >= 0, "border_margin_m", border_margin_m, "must be >= 0");
+  require(map_weak_spacing_m >= 0, "map_weak_spacing_m", map_weak_spacing_m, "must be >= 0");
   require(min_map_readings >= 2, "min_map_readings", min_map_readings, "must be >= 2");
   require(threads >= 1 && threads <= 64, "threads", threads, "must be in [1, 64]");
 }
@@ -140,12 +141,19 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
     // has no entry to insert into.
     static const std::vector<std::size_t> kNoScans;
     const auto scans_it = scans_of_region.find(key.region);
+    std::set<std::pair<long, long>> weak_cells;  // squares that already have a weak reading
     for (const std::size_t i : scans_it == scans_of_region.end() ? kNoScans : scans_it->second) {
       const double v = db.rssi_dbm(i, ap, key.band);
-      if (std::isfinite(v) && (v > weak || params.map_weak_readings)) {
-        x.push_back(db.locations_m()[i]);
-        y.push_back(v);
+      if (!std::isfinite(v) || (v <= weak && !params.map_weak_readings)) continue;
+      const Point2d& at = db.locations_m()[i];
+      if (v <= weak && params.map_weak_spacing_m > 0 &&
+          !weak_cells.insert({static_cast<long>(std::floor(at.x() / params.map_weak_spacing_m)),
+                              static_cast<long>(std::floor(at.y() / params.map_weak_spacing_m))})
+               .second) {
+        continue;
       }
+      x.push_back(at);
+      y.push_back(v);
     }
     std::vector<Point2d> points;
     for (const std::size_t g : grid_it->second) points.push_back(grid_m[g]);

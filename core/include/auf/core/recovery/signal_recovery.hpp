@@ -53,6 +53,11 @@ struct SignalRecoveryParams {
   /// off, they are left out (a lost reading says nothing of the signal there); on, they enter as
   /// -100 dBm, as a database without recovery holds them (the paper's no-sojourn database).
   bool map_weak_readings = false;
+  /// With map_weak_readings: at most one weak reading per square of this side (the first in
+  /// location order). "Not heard" is smooth in space, and where an AP is out of range every
+  /// reading is weak: without thinning they multiplied the map's readings (3F ring corridor,
+  /// 2 800 scans, map time 29 s -> 240 s). 0 = all.
+  double map_weak_spacing_m = 1.6;
   int min_map_readings = 8;      ///< Fewer: the cells' mean and variance + 4 dB^2 (none: -100 dBm, 25 dB^2).
   int threads = 1;
   void Validate() const;
