@@ -65,29 +65,51 @@ TEST(FingerprintLocalizer, AnExactFingerprintIsFoundByBayesAndKnn) {
 
 TEST(FingerprintLocalizer, MatrixScoresEqualTheDirectSums) {
   const FingerprintMap map = MakeMap();
-  const LocalizerParams params;
-  const FingerprintLocalizer localizer(map, params);
+  LocalizerParams params;
+  LocalizerParams all_slots = params;
+  all_slots.knn_heard_only = false;
+  const FingerprintLocalizer localizer(map, params), knn_all(map, all_slots);
   Observation o = ObserveAt(map, 40);
   o(0) += 4.0;
   o(3) = std::numeric_limits<double>::quiet_NaN();  // AP 1 at 5 GHz not heard
   const Eigen::MatrixXd ll = localizer.BayesLogLikelihood({o});
   const Eigen::MatrixXd d2 = localizer.KnnSquaredDistance({o});
+  const Eigen::MatrixXd d2_all = knn_all.KnnSquaredDistance({o});
   for (const std::size_t g : {3u, 40u, 200u}) {
-    double direct = 0, distance = 0;
+    double direct = 0, heard_only = 0, every_slot = 0;
     for (Eigen::Index s = 0; s < o.size(); ++s) {
       const std::size_t at = g * map.ap_count * kBandCount + static_cast<std::size_t>(s);
       const double mu = map.mean_dbm[at], sigma = std::sqrt(map.variance_db2[at]);
+      const double mu_floored = std::max(mu, params.not_heard_dbm);
       if (std::isfinite(o(s))) {
         direct += -0.5 * std::pow((o(s) - mu) / sigma, 2) - std::log(sigma) - 0.5 * std::log(2 * M_PI);
+        heard_only += std::pow(o(s) - mu_floored, 2);
       } else {
-        direct += std::log(0.5 * std::erfc(-((params.sensitivity_dbm - mu) / sigma) / std::sqrt(2.0)));
+        const double below = 0.5 * std::erfc(-((params.sensitivity_dbm - mu) / sigma) / std::sqrt(2.0));
+        direct += std::log(params.drop_probability + (1 - params.drop_probability) * below);
       }
       const double heard = std::isfinite(o(s)) ? o(s) : params.not_heard_dbm;
-      distance += std::pow(heard - std::max(mu, params.not_heard_dbm), 2);
+      every_slot += std::pow(heard - mu_floored, 2);
     }
     EXPECT_NEAR(ll(0, static_cast<Eigen::Index>(g)), direct, 1e-6) << g;
-    EXPECT_NEAR(d2(0, static_cast<Eigen::Index>(g)), distance, 1e-6) << g;
+    EXPECT_NEAR(d2(0, static_cast<Eigen::Index>(g)), heard_only, 1e-6) << g;
+    EXPECT_NEAR(d2_all(0, static_cast<Eigen::Index>(g)), every_slot, 1e-6) << g;
   }
+}
+
+// A strong AP the scan dropped costs the true point a bounded log(p_drop), not tens of nats: the
+// scan is still placed at its point.
+TEST(FingerprintLocalizer, ADroppedStrongReadingDoesNotMoveTheEstimate) {
+  const FingerprintMap map = MakeMap();
+  Observation o = ObserveAt(map, 13);  // (1, 2): next to AP 0
+  o(0) = std::numeric_limits<double>::quiet_NaN();  // its 2.4 GHz radio dropped
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  EXPECT_LE((localizer.Bayes({o})[0] - map.points_m[13]).norm(), 1.0);
+  EXPECT_LE((localizer.Knn({o})[0] - map.points_m[13]).norm(), 1.0);
+  LocalizerParams no_drops;
+  no_drops.drop_probability = 0;
+  const Eigen::MatrixXd with = localizer.BayesLogLikelihood({o}), without = FingerprintLocalizer(map, no_drops).BayesLogLikelihood({o});
+  EXPECT_GT(with(0, 13) - without(0, 13), 5.0);
 }
 
 TEST(FingerprintLocalizer, AMissingReadingRulesOutWhereTheApIsStrong) {

@@ -150,7 +150,12 @@ TEST(RecoverAuthors, RunsOnTheAuthorsSurveysAndComparesWithTheirOutputs) {
   // As a run folder: the metrics and the report's section on the authors' surveys.
   test::TempDir dir;
   std::vector<AuthorsComparisonRequest> sites;
-  for (const char* site : {"3F_square", "3F_corridor"}) sites.push_back({root / site, root / "AP.txt", {}});
+  for (const char* site : {"3F_square", "3F_corridor"}) {
+    AuthorsComparisonRequest request;
+    request.site_dir = root / site;
+    request.ap_list = root / "AP.txt";
+    sites.push_back(request);
+  }
   WriteAuthorsRun(sites, dir / "authors");
   const RunFolder run(dir / "authors");
   EXPECT_GT(run.metrics.Get("authors.3F_square.lost_recovered_authors").value_or(0), 100);

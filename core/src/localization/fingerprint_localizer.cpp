@@ -18,6 +18,7 @@ void LocalizerParams::Validate() const {
   require(std::isfinite(not_heard_dbm), "not_heard_dbm", not_heard_dbm, "must be finite");
   require(std::isfinite(sensitivity_dbm), "sensitivity_dbm", sensitivity_dbm, "must be finite");
   require(min_sigma_db > 0, "min_sigma_db", min_sigma_db, "must be > 0");
+  require(drop_probability >= 0 && drop_probability < 1, "drop_probability", drop_probability, "must be in [0, 1)");
 }
 
 Observation ObservationOf(const Scan& scan, std::size_t ap_count) {
@@ -74,11 +75,15 @@ FingerprintLocalizer::FingerprintLocalizer(const FingerprintMap& map, const Loca
       precision_(s, p) = 1.0 / (sigma * sigma);
       mean_precision_(s, p) = mu / (sigma * sigma);
       heard_constant_(s, p) = -mu * mu / (2 * sigma * sigma) - std::log(sigma) - half_log_2pi;
-      not_heard_(s, p) = LogNormalCdf((params.sensitivity_dbm - mu) / sigma);
+      not_heard_(s, p) = params.drop_probability > 0
+                             ? std::log(params.drop_probability + (1 - params.drop_probability) *
+                                                                      std::exp(LogNormalCdf((params.sensitivity_dbm - mu) / sigma)))
+                             : LogNormalCdf((params.sensitivity_dbm - mu) / sigma);
       knn_mean_(s, p) = std::max(mu, params.not_heard_dbm);
     }
   }
   knn_mean_norm2_ = knn_mean_.colwise().squaredNorm().transpose();
+  knn_mean_squared_ = knn_mean_.array().square();
   heard_minus_not_heard_ = heard_constant_ - not_heard_;
   not_heard_sum_ = not_heard_.colwise().sum();
 }
@@ -110,6 +115,17 @@ Eigen::MatrixXd FingerprintLocalizer::BayesLogLikelihood(const std::vector<Obser
 }
 
 Eigen::MatrixXd FingerprintLocalizer::KnnSquaredDistance(const std::vector<Observation>& observations) const {
+  if (params_.knn_heard_only) {
+    // sum over heard s of (o - mu)^2 = sum heard o^2 - 2 o . mu + heard . mu^2.
+    const Eigen::MatrixXd raw = Rows(observations, false);
+    const Eigen::MatrixXd heard = raw.array().isFinite().cast<double>();
+    const Eigen::MatrixXd value = raw.array().isFinite().select(raw, 0.0);
+    Eigen::MatrixXd d2;
+    gp::detail::MultiplyAdd(value, knn_mean_, d2, -2.0, 0.0);
+    gp::detail::MultiplyAdd(heard, knn_mean_squared_, d2, 1.0, 1.0);
+    d2.colwise() += value.rowwise().squaredNorm();
+    return d2.cwiseMax(0.0);
+  }
   const Eigen::MatrixXd o = Rows(observations, true);
   Eigen::MatrixXd d2;
   gp::detail::MultiplyAdd(o, knn_mean_, d2, -2.0, 0.0);

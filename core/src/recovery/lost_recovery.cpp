@@ -29,6 +29,7 @@ void LostRecoveryParams::Validate() const {
   require(min_region_pairs >= 1, "min_region_pairs", "= " + std::to_string(min_region_pairs) + ": must be >= 1");
   require(min_pairs >= 1, "min_pairs", "= " + std::to_string(min_pairs) + ": must be >= 1");
   require(std::isfinite(both_lost_dbm), "both_lost_dbm", "must be finite");
+  require(!std::isnan(too_weak_below_dbm), "too_weak_below_dbm", "must not be NaN");
 }
 
 namespace {
@@ -130,6 +131,7 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
         }
       }
       report.filled_weak += ap.filled_weak;
+    report.too_weak += ap.too_weak;
       report.aps.push_back(ap);
       continue;
     }
@@ -179,18 +181,19 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
         continue;
       }
       const double diff = difference_at(i);
-      if (has5) {
-        db.Set(i, a, Band::k2G4, std::max(params.both_lost_dbm, db.rssi_dbm(i, a, Band::k5G) + diff),
-               Provenance::kRecoveredDualBand);
-        ++ap.recovered_2g4;
-      } else {
-        db.Set(i, a, Band::k5G, std::max(params.both_lost_dbm, db.rssi_dbm(i, a, Band::k2G4) - diff),
-               Provenance::kRecoveredDualBand);
-        ++ap.recovered_5g;
+      const Band lost = has5 ? Band::k2G4 : Band::k5G;
+      const double value = has5 ? db.rssi_dbm(i, a, Band::k5G) + diff : db.rssi_dbm(i, a, Band::k2G4) - diff;
+      if (value < params.too_weak_below_dbm) {
+        fill_weak(i, lost);
+        ++ap.too_weak;
+        continue;
       }
+      db.Set(i, a, lost, std::max(params.both_lost_dbm, value), Provenance::kRecoveredDualBand);
+      ++(has5 ? ap.recovered_2g4 : ap.recovered_5g);
     }
     report.recovered += ap.recovered_2g4 + ap.recovered_5g;
     report.filled_weak += ap.filled_weak;
+    report.too_weak += ap.too_weak;
     report.aps.push_back(ap);
   }
   return report;

@@ -7,6 +7,7 @@
 /// fingerprint_map/recover0_mean.csv (RMSE per AP).
 
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,7 +19,13 @@ namespace auf::gui {
 struct AuthorsComparisonRequest {
   std::filesystem::path site_dir;   ///< resurveyed/, fingerprint_map/, candidate.csv.
   std::filesystem::path ap_list;    ///< AP.txt: 2N BSSIDs in column order.
-  recovery::SignalRecoveryParams params;
+  /// The authors' rule for lost readings: every one recovered, however weak (their recover0.csv
+  /// keeps values below -88 dBm), so that the recovered values compare one for one.
+  recovery::SignalRecoveryParams params = [] {
+    recovery::SignalRecoveryParams p;
+    p.lost.too_weak_below_dbm = -std::numeric_limits<double>::infinity();
+    return p;
+  }();
   /// The test walk's localization (test/survey0.csv against the maps of the raw, lost-recovered,
   /// abnormal-recovered and sojourn databases); the particle filter's walking speed is the test
   /// walk's (the authors' robot drove at about 0.45 m/s, standing in between).

@@ -5,6 +5,7 @@
 /// truth is present, the same quality figures, so the two run side by side on the same data.
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +18,13 @@ struct PeerRecoverRequest {
   std::filesystem::path data_dir;          ///< scans.csv, floor.json, optional prev_scans.csv, truth*.csv.
   std::optional<std::filesystem::path> out_dir;  ///< Outputs written here when set.
   bool use_previous = true;                ///< Read prev_scans.csv when present.
-  recovery::SignalRecoveryParams params;
+  /// The peer's rule for lost readings: every one recovered, however weak, so that both score
+  /// the same readings.
+  recovery::SignalRecoveryParams params = [] {
+    recovery::SignalRecoveryParams p;
+    p.lost.too_weak_below_dbm = -std::numeric_limits<double>::infinity();
+    return p;
+  }();
 };
 
 struct PeerRecoverResult {

@@ -5,17 +5,20 @@
 /// Bayes: log p(o | l) = sum over the map's AP-bands of
 ///   - log N(o_i; mu_i(l), sigma_i(l)^2) for a reading heard (sigma^2 the map's reading variance,
 ///     floored at min_sigma_db^2), and
-///   - log P(not heard | l) = log Phi((sensitivity_dbm - mu_i(l)) / sigma_i(l)) for one not heard:
-///     a missing reading says the signal was likely below the phone's sensitivity, which rules
-///     out the points where the AP is strong (the explicit handling of missing readings).
+///   - log P(not heard | l) = log(p_drop + (1 - p_drop) Phi((sensitivity_dbm - mu_i(l)) / sigma_i(l)))
+///     for one not heard (the explicit handling of missing readings): either the signal was below
+///     the phone's sensitivity, which speaks against the points where the AP is strong, or the
+///     scan dropped it anyway (drop_probability). Without the drop term one dropped strong AP
+///     costs the true point tens of nats: phones drop 2-30 % of the readings of APs they hear well
+///     (the authors' surveys: 2.4 GHz lost in 22-31 % of the scans that heard the 5 GHz radio).
 /// The estimate is the argmax grid point, or the posterior mean (an option).
 ///
-/// KNN: Euclidean distance in RSSI space over the map's AP-bands, an AP not heard (or a map mean
-/// below it) counting as not_heard_dbm on both sides; the estimate is the mean of the K nearest
-/// grid points.
+/// KNN: Euclidean distance in RSSI space over the AP-bands the scan heard (knn_heard_only), or
+/// over all of the map's with a not-heard one counting as not_heard_dbm on both sides; map means
+/// are floored at not_heard_dbm. The estimate is the mean of the K nearest grid points.
 ///
 /// Both score all grid points of many scans at once with matrix products (three GEMMs for Bayes,
-/// one for KNN), so a batch costs O(scans x points x AP-bands) in BLAS.
+/// one or two for KNN), so a batch costs O(scans x points x AP-bands) in BLAS.
 
 #include <vector>
 
@@ -28,9 +31,15 @@ namespace auf::localization {
 
 struct LocalizerParams {
   int knn_k = 2;                     ///< The paper's K.
+  /// KNN over the AP-bands the scan heard only, instead of counting a not-heard one as
+  /// not_heard_dbm: a dropped reading of a strong AP then costs nothing, where as -100 dBm it
+  /// costs (100 + RSSI)^2 and outweighs the rest (simulated floors, KNN mean error 4.8 -> 2.7 m
+  /// and 7.8 -> 2.8 m).
+  bool knn_heard_only = true;
   double not_heard_dbm = -100.0;     ///< KNN: the value of an AP not heard.
   double sensitivity_dbm = -92.0;    ///< Bayes: a reading below this is not reported.
   double min_sigma_db = 2.0;         ///< Bayes: floor on a point's reading standard deviation.
+  double drop_probability = 0.15;    ///< Bayes: chance that a scan misses a reading it could hear.
   bool bayes_posterior_mean = false; ///< Bayes estimate: the posterior mean instead of the argmax.
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
@@ -68,11 +77,12 @@ class FingerprintLocalizer {
   Eigen::MatrixXd precision_;        ///< 1 / sigma^2
   Eigen::MatrixXd mean_precision_;   ///< mu / sigma^2
   Eigen::MatrixXd heard_constant_;   ///< -mu^2 / (2 sigma^2) - log(sigma) - log(2 pi) / 2
-  Eigen::MatrixXd not_heard_;        ///< log Phi((sensitivity - mu) / sigma)
+  Eigen::MatrixXd not_heard_;        ///< log(p_drop + (1 - p_drop) Phi((sensitivity - mu) / sigma))
   Eigen::MatrixXd heard_minus_not_heard_;  ///< heard_constant_ - not_heard_
   Eigen::RowVectorXd not_heard_sum_;       ///< per point: sum over slots of not_heard_
   Eigen::MatrixXd knn_mean_;         ///< mu floored at not_heard_dbm
   Eigen::VectorXd knn_mean_norm2_;   ///< per point
+  Eigen::MatrixXd knn_mean_squared_; ///< knn_mean_ squared, per slot and point
 };
 
 }  // namespace auf::localization

@@ -34,6 +34,13 @@ struct LostRecoveryParams {
   int min_region_pairs = 5;
   int min_pairs = 3;
   double both_lost_dbm = kLostSignalDbm;              ///< Also the floor of recovered values.
+  /// A value recovered below this is filled weak instead (provenance filled-weak): the other band
+  /// says the lost one was near the phone's sensitivity, so it was most likely lost for being too
+  /// weak, not dropped, and a phone will not hear it there either. The SVR learns the band
+  /// difference only where both bands were heard, so it is biased there: on the simulated floors
+  /// half the recovered readings had been lost below sensitivity (-95 dBm), recovered at -90 dBm
+  /// on average, 4-7 dB too strong. -infinity: recover every value (the peer's rule).
+  double too_weak_below_dbm = -88.0;
   std::uint64_t seed = 1;                             ///< Fold assignment.
   void Validate() const;                              ///< Throws ConfigError naming the field.
 };
@@ -48,12 +55,14 @@ struct ApLostRecovery {
   double cv_rmse_db = 0;         ///< Of the chosen settings (0 when not cross-validated).
   int regions_on_floor_model = 0;
   int recovered_2g4 = 0, recovered_5g = 0, filled_weak = 0;
+  int too_weak = 0;              ///< Of filled_weak: recovered below too_weak_below_dbm.
 };
 
 struct LostRecoveryReport {
   std::vector<ApLostRecovery> aps;
   double floor_median_difference_db = 0;
   int recovered = 0, filled_weak = 0;
+  int too_weak = 0;              ///< Of filled_weak: recovered below too_weak_below_dbm.
 };
 
 /// Recovers the lost values of `db` in place (provenance kRecoveredDualBand or kFilledWeak).
