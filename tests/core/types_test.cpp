@@ -118,6 +118,38 @@ TEST(FingerprintDatabase, ValuesCarryProvenanceAndLostIsNan) {
   EXPECT_THROW(db.Set(0, 0, Band::k2G4, NAN, Provenance::kMeasured), InternalError);
 }
 
+// A survey's raw database: one location per scan at its logged position, heard readings
+// measured; as a fingerprint without recovery, every radio of the table not heard is weak, and a
+// band the AP does not have stays empty.
+TEST(FingerprintDatabase, FromScansAndNotHeardAsWeak) {
+  ApTable aps;
+  AccessPoint dual, single;
+  dual.name = "D";
+  dual.bssid[0] = Bssid(0x10);
+  dual.bssid[1] = Bssid(0x11);
+  single.name = "S";
+  single.bssid[0] = Bssid(0x20);
+  aps.Add(dual);
+  aps.Add(single);
+  Scan a, b;
+  a.pose_in_map.position_m = Point2d(1, 2);
+  a.readings = {{0, Band::k2G4, -50.0}, {0, Band::k5G, std::nullopt}, {1, Band::k2G4, -70.0}};
+  b.pose_in_map.position_m = Point2d(3, 4);
+  b.readings = {{0, Band::k5G, -60.0}};
+  const FingerprintDatabase raw = DatabaseFromScans({a, b}, 2);
+  ASSERT_EQ(raw.location_count(), 2u);
+  EXPECT_EQ(raw.locations_m()[1], Point2d(3, 4));
+  EXPECT_EQ(raw.rssi_dbm(0, 0, Band::k2G4), -50.0);
+  EXPECT_EQ(raw.provenance(0, 0, Band::k5G), Provenance::kLost);
+  EXPECT_EQ(raw.Count(Provenance::kMeasured), 3u);
+  const FingerprintDatabase weak = WithNotHeardAsWeak(raw, aps, -100.0);
+  EXPECT_EQ(weak.rssi_dbm(0, 0, Band::k5G), -100.0);
+  EXPECT_EQ(weak.provenance(1, 1, Band::k2G4), Provenance::kFilledWeak);
+  EXPECT_EQ(weak.provenance(1, 1, Band::k5G), Provenance::kLost);  // S has no 5 GHz radio
+  EXPECT_EQ(weak.Count(Provenance::kFilledWeak), 3u);
+  EXPECT_EQ(weak.Count(Provenance::kMeasured), 3u);
+}
+
 TEST(Names, RoundTripEveryEnumerator) {
   for (int i = 0; i < kProvenanceCount; ++i) {
     const auto p = static_cast<Provenance>(i);
