@@ -95,6 +95,9 @@ TEST(FingerprintLocalizer, MatrixScoresEqualTheDirectSums) {
     EXPECT_NEAR(d2(0, static_cast<Eigen::Index>(g)), heard_only, 1e-6) << g;
     EXPECT_NEAR(d2_all(0, static_cast<Eigen::Index>(g)), every_slot, 1e-6) << g;
   }
+  // A scan that heard nothing is compared over every AP-band at not_heard_dbm.
+  const Observation nothing = Observation::Constant(6, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(localizer.KnnSquaredDistance({nothing}).isApprox(knn_all.KnnSquaredDistance({nothing})));
 }
 
 // A strong AP the scan dropped costs the true point a bounded log(p_drop), not tens of nats: the

@@ -124,6 +124,15 @@ Eigen::MatrixXd FingerprintLocalizer::KnnSquaredDistance(const std::vector<Obser
     gp::detail::MultiplyAdd(value, knn_mean_, d2, -2.0, 0.0);
     gp::detail::MultiplyAdd(heard, knn_mean_squared_, d2, 1.0, 1.0);
     d2.colwise() += value.rowwise().squaredNorm();
+    // A scan that heard nothing has no heard AP-band to compare: it is compared over all of them
+    // (each at not_heard_dbm), which favours the points where every AP is weak.
+    const double c = params_.not_heard_dbm;
+    for (Eigen::Index i = 0; i < d2.rows(); ++i) {
+      if (heard.row(i).sum() > 0) continue;
+      d2.row(i) = (knn_mean_norm2_.array() - 2 * c * knn_mean_.colwise().sum().transpose().array() +
+                   static_cast<double>(slots_.size()) * c * c)
+                      .transpose();
+    }
     return d2.cwiseMax(0.0);
   }
   const Eigen::MatrixXd o = Rows(observations, true);
