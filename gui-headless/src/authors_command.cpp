@@ -1,6 +1,5 @@
 #include "auf/gui/authors_command.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -15,6 +14,7 @@
 #include "io_util.hpp"
 #include "localization_stage.hpp"
 #include "run_commit.hpp"
+#include "stopwatch.hpp"
 
 namespace auf::gui {
 
@@ -236,9 +236,9 @@ std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest
       writer.RecordInputFile(request.site_dir / file);
     }
     writer.RecordInputFile(request.ap_list);
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     nlohmann::json site = CompareWithAuthors(request);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = watch.Seconds();
     const std::string name = site["site"].get<std::string>();
     const std::string prefix = "authors." + name;
     metrics.Set(prefix + ".scans", site["scans"].get<double>());

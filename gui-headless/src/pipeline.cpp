@@ -1,7 +1,6 @@
 #include "auf/gui/pipeline.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -33,22 +32,13 @@
 #include "auf/reports/report.hpp"
 #include "recovery_stage.hpp"
 #include "run_commit.hpp"
+#include "stopwatch.hpp"
 
 namespace auf::gui {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-class Stopwatch {
- public:
-  double Seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 /// Writes the floor's map (ROS yaml + pgm) and AP table under floors/ and into run.sqlite.
 void StoreFloor(RunWriter& writer, const std::string& name, const OccupancyGrid& map,

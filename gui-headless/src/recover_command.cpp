@@ -35,10 +35,6 @@ struct Confusion {
   }
 };
 
-bool WasAbnormal(Provenance p) {
-  return p == Provenance::kRecoveredFromPrevious || p == Provenance::kPredictedByGp || p == Provenance::kAbnormal;
-}
-
 nlohmann::json Quality(const PeerScans& scans, const recovery::SignalRecoveryResult& r, const PeerTruth& truth) {
   const FingerprintDatabase& survey = scans.database;
   Rmse lost_after_a, lost_final;
@@ -56,7 +52,7 @@ nlohmann::json Quality(const PeerScans& scans, const recovery::SignalRecoveryRes
           lost_final.Add(r.recovered.rssi_dbm(i, a, band) - clean);
         }
         if (survey.provenance(i, a, band) == Provenance::kMeasured) {
-          const bool flagged = WasAbnormal(r.recovered.provenance(i, a, band));
+          const bool flagged = FlaggedAbnormal(r.recovered.provenance(i, a, band));
           const bool outlier = it->second.outlier_db[b] != 0;
           measured.tp += flagged && outlier;
           measured.fp += flagged && !outlier;

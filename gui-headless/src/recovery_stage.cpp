@@ -1,7 +1,6 @@
 #include "recovery_stage.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -13,6 +12,7 @@
 
 #include "auf/core/error.hpp"
 #include "localization_stage.hpp"
+#include "stopwatch.hpp"
 #include "auf/core/gp/gaussian_process.hpp"
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/statistics.hpp"
@@ -70,10 +70,6 @@ std::vector<std::vector<const Scan*>> ScansOfStops(const robot::Trajectory& traj
   return out;
 }
 
-bool Flagged(Provenance p) {
-  return p == Provenance::kPredictedByGp || p == Provenance::kRecoveredFromPrevious || p == Provenance::kResurveyed;
-}
-
 /// One day's recovery scored against the radio world's truth (on measured readings for the flags).
 struct DayScore {
   double lost_rmse_db = std::numeric_limits<double>::quiet_NaN();
@@ -95,7 +91,7 @@ DayScore ScoreDay(const std::vector<ReadingTruth>& truth, const FingerprintDatab
       ++s.lost;
     }
     if (raw.provenance(i, a, t.band) != Provenance::kMeasured) continue;
-    const bool flagged = Flagged(final_db.provenance(i, a, t.band));
+    const bool flagged = FlaggedAbnormal(final_db.provenance(i, a, t.band));
     const bool abnormal = t.abnormal_offset_db != 0.0;
     s.tp += flagged && abnormal;
     s.fp += flagged && !abnormal;
@@ -207,7 +203,7 @@ void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable
     if (result.after_lost.provenance(i, ap, band) == Provenance::kRecoveredDualBand) points["lost_recovered"].push_back(at);
     else if (input.survey.provenance(i, ap, band) == Provenance::kMeasured) points["measured"].push_back(at);
     const Provenance final_provenance = final_db.provenance(i, ap, band);
-    if (Flagged(final_provenance)) points["abnormal"].push_back(at);
+    if (FlaggedAbnormal(final_provenance)) points["abnormal"].push_back(at);
     if (final_provenance == Provenance::kResurveyed) points["resurveyed"].push_back(at);
   }
   nlohmann::json grid = nlohmann::json::array();
@@ -341,10 +337,10 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
     metrics.Set(s + ".unreachable_points", path.unreachable_points);
     metrics.Set(r + ".resurvey_replaced", static_cast<double>(merge.replaced));
     metrics.Set(r + ".resurvey_not_heard", static_cast<double>(merge.not_heard));
-    const auto map_start = std::chrono::steady_clock::now();
+    const Stopwatch map_watch;
     auf_map = recovery::FitFingerprintMap(auf_db, input.region_of_location, floor.aps, input.grid_m, input.region_of_grid,
                                           recovery_params, result.detection);
-    map_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+    map_s += map_watch.Seconds();
     SetIfFinite(metrics, r + ".resurvey_rmse_db", ScoreDay(run.truth, input.survey, result, auf_db).replaced_rmse_db);
   }
   SetIfFinite(metrics, "gpmap." + name + ".rmse_db", MapRmseDb(auf_map, world, ap_count, 0));
@@ -368,10 +364,10 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
     const FingerprintDatabase baseline_db =
         WithNotHeardAsWeak(DatabaseFromStops(stops_m, scans_of_stop, ap_count), floor.aps, recovery_params.lost.both_lost_dbm);
     store.WriteDatabase({name, "baseline", baseline_db});
-    const auto map_start = std::chrono::steady_clock::now();
+    const Stopwatch map_watch;
     baseline_map = recovery::FitFingerprintMap(baseline_db, regions_of(baseline_db), floor.aps, input.grid_m,
                                                input.region_of_grid, recovery_params);
-    map_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+    map_s += map_watch.Seconds();
     SetIfFinite(metrics, "gpmap." + name + ".baseline_rmse_db", MapRmseDb(*baseline_map, world, ap_count, 0));
   }
   WriteRecoveryMaps(writer, name, floor.aps, input, result, auf_db, auf_map, baseline_map);
@@ -379,14 +375,14 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   // Localization on day 0 (paper §VI-D): test walks through the survey area, on the map of each
   // database (raw and lost-recovered ones are fitted here; their detection fits warm-start them).
   if (params.localize) {
-    const auto map_start = std::chrono::steady_clock::now();
+    const Stopwatch map_watch;
     // The raw database as logged: a reading not heard is -100 dBm in the fingerprint (no recovery).
     const FingerprintDatabase raw_db = WithNotHeardAsWeak(input.survey, floor.aps, recovery_params.lost.both_lost_dbm);
     const FingerprintMap raw_map = recovery::FitFingerprintMap(raw_db, input.region_of_location, floor.aps, input.grid_m,
                                                                input.region_of_grid, recovery_params, result.detection);
     const FingerprintMap lost_map = recovery::FitFingerprintMap(result.after_lost, input.region_of_location, floor.aps,
                                                                 input.grid_m, input.region_of_grid, recovery_params, result.detection);
-    map_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+    map_s += map_watch.Seconds();
     robot::InflatedMap walkable = inflated;  // the walkers stay in the surveyed area
     for (int row = 0; row < walkable.geometry.height_cells; ++row) {
       for (int col = 0; col < walkable.geometry.width_cells; ++col) {
@@ -399,9 +395,9 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
     std::vector<std::pair<std::string, const FingerprintMap*>> maps = {
         {"raw", &raw_map}, {"lost_recovered", &lost_map}, {"abnormal_recovered", &result.map}, {"auf", &auf_map}};
     if (baseline_map) maps.emplace_back("baseline", &*baseline_map);
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     LocalizeFloor(writer, name, floor.map, walks, maps, ap_count, params, rng.Fork("localization"));
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = watch.Seconds();
     metrics.Set("compute." + name + ".localization_s", seconds);
     writer.RecordTiming("localization." + name, seconds);
   }

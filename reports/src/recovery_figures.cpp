@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "auf/core/error.hpp"
@@ -96,9 +97,11 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     // (from the GP or the previous day).
     std::vector<render::MapPoints> after;
     if (points.contains("resurveyed") && !points["resurveyed"].empty()) {
+      std::set<std::pair<double, double>> resurveyed;
+      for (const auto& p : points["resurveyed"]) resurveyed.insert({p[0].get<double>(), p[1].get<double>()});
       nlohmann::json kept = nlohmann::json::array();
       for (const auto& p : points["abnormal"]) {
-        if (std::find(points["resurveyed"].begin(), points["resurveyed"].end(), p) == points["resurveyed"].end()) kept.push_back(p);
+        if (!resurveyed.count({p[0].get<double>(), p[1].get<double>()})) kept.push_back(p);
       }
       after.push_back(Points(points["resurveyed"], "re-surveyed", blue, 5.0, render::Marker::kSquare));
       after.push_back(Points(kept, "still predicted", vermilion, 5.0));

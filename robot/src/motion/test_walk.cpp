@@ -1,5 +1,6 @@
 #include "auf/robot/motion/test_walk.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "auf/core/error.hpp"

@@ -3,7 +3,7 @@
 /// A particle filter over a walk's scans (AuF §VI-D: Bayes and KNN, each refined by a particle
 /// filter). Motion: a pedestrian at speed_mps (Gaussian spread) whose heading drifts by
 /// heading_sigma_rad per step; a move that would cross a cell that is not free in the walls map
-/// is redrawn (max_wall_retries), then the particle stays. Likelihood at a particle: the
+/// is redrawn (max_wall_retries), then the particle dies (all dead: they all stay). Likelihood at a particle: the
 /// fingerprint likelihood of its nearest grid point (within lookup_radius_m; farther particles
 /// take the scan's worst value), Bayes' log-likelihood or the KNN distance as
 /// exp(-d^2 / (2 knn_sigma_db^2)), both divided by `temperature` (the AP-bands of a scan are

@@ -28,6 +28,11 @@ enum class Provenance : std::uint8_t {
 };
 inline constexpr int kProvenanceCount = 8;
 std::string_view ProvenanceName(Provenance provenance);
+/// Whether a value was flagged abnormal, whatever then replaced it.
+inline bool FlaggedAbnormal(Provenance p) {
+  return p == Provenance::kAbnormal || p == Provenance::kRecoveredFromPrevious || p == Provenance::kResurveyed ||
+         p == Provenance::kPredictedByGp;
+}
 std::optional<Provenance> ParseProvenance(std::string_view name);
 
 class FingerprintDatabase {
