@@ -13,6 +13,7 @@ endif()
 option(AUF_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 option(AUF_WERROR "Treat compiler warnings as errors" OFF)
 option(AUF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AUF_FUZZ "Build the parsers' libFuzzer targets (clang; see tests/fuzz/README.md)" OFF)
 
 # ---- Dependencies: found once, here; used as imported targets ----------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -66,6 +67,14 @@ if(AUF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(AUF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AUF_FUZZ needs clang (libFuzzer): CC=clang CXX=clang++ cmake -DAUF_FUZZ=ON ...")
+  endif()
+  # Everything instrumented for coverage and the sanitizers; the targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # auf_add_test_suite(<module> SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable per
 # module; every TEST becomes a ctest entry with the given labels (default: unit).
@@ -100,6 +109,9 @@ add_subdirectory(reports)
 add_subdirectory(gui-headless)
 if(AUF_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(AUF_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 message(STATUS "")

@@ -23,7 +23,12 @@ add_library(auf_core
   src/recovery/svr.cpp
   src/recovery/lost_recovery.cpp
   src/recovery/signal_recovery.cpp
+  src/intake/bssid_pairing.cpp
+  src/intake/scan_cleaning.cpp
   src/io/atomic_file.cpp
+  src/io/dataset_formats.cpp
+  src/io/fingerprint_export.cpp
+  src/io/import_diagnostics.cpp
   src/io/coverage_path_json.cpp
   src/io/map_io.cpp
   src/io/peer_csv.cpp

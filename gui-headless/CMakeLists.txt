@@ -5,6 +5,9 @@ add_library(auf_app
   src/recover_command.cpp
   src/recovery_stage.cpp
   src/localization_stage.cpp
+  src/real_data_stage.cpp
+  src/import_command.cpp
+  src/export_command.cpp
   src/authors_command.cpp
   src/segment_command.cpp
 )

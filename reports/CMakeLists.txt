@@ -3,6 +3,7 @@ add_library(auf_reports
   src/compare.cpp
   src/html.cpp
   src/initialization_figures.cpp
+  src/import_figures.cpp
   src/recovery_figures.cpp
   src/localization_figures.cpp
   src/radio_figures.cpp

@@ -9,7 +9,8 @@ namespace auf::gui {
 std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vector<robot::TestWalk>& walks,
                                      const std::vector<std::pair<std::string, const FingerprintMap*>>& maps,
                                      std::size_t ap_count, const localization::LocalizerParams& localizer_params,
-                                     const localization::ParticleFilterParams& particle_filter, Rng rng) {
+                                     const localization::ParticleFilterParams& particle_filter, Rng rng,
+                                     bool filter) {
   std::vector<std::vector<localization::Observation>> observations(walks.size());
   std::vector<std::vector<double>> times(walks.size());
   std::vector<Point2d> truth;
@@ -24,9 +25,13 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
   if (truth.empty()) return out;
   for (const auto& [database, map] : maps) {
     const localization::FingerprintLocalizer localizer(*map, localizer_params);
-    const localization::ParticleFilter filter(localizer, walls, particle_filter);
+    const localization::ParticleFilter particles(localizer, walls, particle_filter);
     const std::size_t first = out.size();
-    for (const char* algorithm : {"knn", "bayes", "knn_pf", "bayes_pf"}) out.push_back({database, algorithm, {}, truth, {}});
+    for (const char* algorithm : {"knn", "bayes", "knn_pf", "bayes_pf"}) {
+      if (filter || std::string_view(algorithm).find("_pf") == std::string_view::npos) {
+        out.push_back({database, algorithm, {}, truth, {}});
+      }
+    }
     for (std::size_t w = 0; w < walks.size(); ++w) {
       auto append = [&](std::size_t k, const std::vector<Point2d>& points) {
         out[first + k].estimate_m.insert(out[first + k].estimate_m.end(), points.begin(), points.end());
@@ -34,8 +39,9 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
       const std::string walk = "/walk" + std::to_string(w);
       append(0, localizer.Knn(observations[w]));
       append(1, localizer.Bayes(observations[w]));
-      append(2, filter.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn")));
-      append(3, filter.Track(observations[w], times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes")));
+      if (!filter) continue;
+      append(2, particles.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn")));
+      append(3, particles.Track(observations[w], times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes")));
     }
     for (std::size_t k = first; k < out.size(); ++k) {
       for (std::size_t i = 0; i < truth.size(); ++i) out[k].errors_m.push_back((out[k].estimate_m[i] - truth[i]).norm());
@@ -50,6 +56,7 @@ void RecordLocalization(RunWriter& writer, const std::string& floor, const Local
   Metrics& metrics = writer.metrics();
   metrics.Set(prefix + ".mean_m", s.mean_m);
   metrics.Set(prefix + ".median_m", s.median_m);
+  metrics.Set(prefix + ".p75_m", s.p75_m);  // the IPIN convention, for public benchmarks
   metrics.Set(prefix + ".p80_m", s.p80_m);
   metrics.Set(prefix + ".p95_m", s.p95_m);
   metrics.Set(prefix + ".max_m", s.max_m);

@@ -25,14 +25,17 @@ struct Localized {
   std::vector<double> errors_m;
 };
 
-/// KNN and Bayes on each map, each alone and refined by the particle filter (walls may be null).
-/// The truth of a scan is its pose_in_map; the localizers never read it.
+/// KNN and Bayes on each map, each alone and (with `filter`) refined by the particle filter
+/// (walls may be null). The truth of a scan is its pose_in_map; the localizers never read it.
+/// Without `filter` (test scans taken standing at reference points, in no walking order) only
+/// knn and bayes are returned.
 std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vector<robot::TestWalk>& walks,
                                      const std::vector<std::pair<std::string, const FingerprintMap*>>& maps,
                                      std::size_t ap_count, const localization::LocalizerParams& localizer,
-                                     const localization::ParticleFilterParams& particle_filter, Rng rng);
+                                     const localization::ParticleFilterParams& particle_filter, Rng rng,
+                                     bool filter = true);
 
-/// localization.FLOOR.DB.ALGO.{mean_m, median_m, p80_m, p95_m, max_m} and the error samples.
+/// localization.FLOOR.DB.ALGO.{mean_m, median_m, p75_m, p80_m, p95_m, max_m} and the error samples.
 void RecordLocalization(RunWriter& writer, const std::string& floor, const Localized& localized);
 
 /// {database, algorithm, truth_m, estimate_m} for the report's error map.

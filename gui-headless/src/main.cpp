@@ -73,33 +73,74 @@ int main(int argc, char** argv) {
   run->add_option("--maintenance-days", maintenance_days, days_help)->delimiter(',')->default_str("3,6,9,12");
 
   // auf import
-  auto* import = app.add_subcommand("import", "Import a real scan log into a run folder");
+  auto* import = app.add_subcommand("import", "Import real logs into a run folder, then recover, map and localize");
   import->require_subcommand(1);
   auf::gui::ImportRequest request;
-  std::string import_out, method = "unspecified";
-  auto add_common = [&](CLI::App* sub) {
+  std::string import_out, method = "unspecified", pose_format = "csv";
+  std::vector<std::string> scan_inputs, test_inputs;
+  bool no_recovery = false;
+  auto add_common = [&](CLI::App* sub, const std::string& what) {
+    sub->add_option("scans", scan_inputs, what)->required()->expected(1, -1);
     sub->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
+    sub->add_option("--test", test_inputs, "Test set(s) of the same format: localized on the survey's maps (repeatable)");
     sub->add_option("--map", request.map, "ROS map YAML of the floor")->check(CLI::ExistingFile);
-    sub->add_option("--floor", request.floor, "Floor name")->capture_default_str();
+    sub->add_option("--pairs", request.pairs, "Pair table CSV (bssid_24,bssid_5 columns, or Attribute_2.4,Attribute_5)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--poses", request.poses, "Trajectory joined to the scans by time (see --pose-format)")->check(CLI::ExistingFile);
+    sub->add_option("--pose-format", pose_format, "tum (t x y z qx qy qz qw) or csv (t,x,y,yaw)")->capture_default_str();
+    sub->add_option("--pose-latency", request.pose_latency_s, "Seconds the scan time stamps lag the measurement")->capture_default_str();
+    sub->add_option("--floor", request.floor, "Floor name when the format has no floors")->capture_default_str();
     sub->add_option("--day", request.day, "Survey day")->capture_default_str();
-    sub->add_option("--method", method,
-                    "Survey method: without-sojourn, with-sojourn, resurvey, unspecified")
-        ->capture_default_str();
+    sub->add_option("--method", method, "Survey method: without-sojourn, with-sojourn, resurvey, unspecified")->capture_default_str();
+    sub->add_flag("--strict", request.strict, "Reject a file on its first malformed row (default: skip and count it)");
+    sub->add_flag("--no-recovery", no_recovery, "Store the surveys only: no recovery, maps or localization");
+    sub->add_flag("!--keep-local-macs", request.cleaning.exclude_locally_administered,
+                  "Keep locally administered BSSIDs without a vendor family (phones, hotspots)");
+    sub->add_option("--stale-repeats", request.cleaning.stale_repeat_scans,
+                    "Equal values in this many consecutive moving scans are cached (0 = keep)")->capture_default_str();
   };
   auto* scanlog = import->add_subcommand("scanlog", "Long scan-log CSV: one row per reading");
-  scanlog->add_option("scans", request.scans, "Scan-log CSV")->required();
-  scanlog->add_option("--aps", request.ap_table,
-                      "AP table CSV (name,ssid,bssid_24,bssid_5,x_m,y_m) pairing BSSIDs into APs");
-  add_common(scanlog);
+  add_common(scanlog, "Scan-log CSV file(s)");
+  scanlog->add_option("--aps", request.ap_table, "AP table CSV (name,ssid,bssid_24,bssid_5,x_m,y_m) pairing BSSIDs into APs");
   auto* wide = import->add_subcommand("auf-wide", "AuF authors' wide CSV with an AP list file");
-  wide->add_option("scans", request.scans, "Wide CSV (t, x, y, N x 2.4 GHz, N x 5 GHz)")->required();
+  add_common(wide, "Wide CSV file(s) (t, x, y, N x 2.4 GHz, N x 5 GHz)");
   wide->add_option("--ap-list", request.ap_list, "AP list (2N BSSIDs in column order)")->required();
-  add_common(wide);
-
+  auto* wigle = import->add_subcommand("wigle", "WiGLE CSV export (WigleWifi-1.4 to 1.6)");
+  add_common(wigle, "WiGLE CSV file(s)");
+  auto* uji_wide = import->add_subcommand("wide", "UJIIndoorLoc-style wide CSV (WAP001.., MAC1.. or 0..; 100 = not heard): "
+                                                  "UJIIndoorLoc, DSI, SODIndoorLoc");
+  add_common(uji_wide, "Wide fingerprint CSV file(s)");
+  auto* uji_lib = import->add_subcommand("uji-lib", "UJI long-term library month folders (db/01 ...)");
+  add_common(uji_lib, "Month folder(s) for the survey");
+  uji_lib->add_option("--set", request.uji_set, "Survey set of a month folder")->capture_default_str();
+  uji_lib->add_option("--test-set", request.uji_test_set, "Test set of each --test month folder")->capture_default_str();
+  auto* um_dsi = import->add_subcommand("um-dsi", "UM DSI long-term collection folder(s) (timestamps, coordinates, rssis, channels)");
+  add_common(um_dsi, "Collection folder(s) for the survey");
+  auto* msft = import->add_subcommand("msft", "Microsoft indoor-location path files (TYPE_WIFI, TYPE_WAYPOINT)");
+  add_common(msft, "Path file(s) or folder(s) of them");
+  auto* auf_export = import->add_subcommand("auf-export", "A folder written by `auf export --format csv`");
+  auf_export->add_option("scans", scan_inputs, "Export folder")->required()->expected(1);
+  auf_export->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
   auto* ros_map = import->add_subcommand("ros-map", "A ROS map_server map (YAML + PGM/PNG) alone");
   ros_map->add_option("map", request.map, "Map YAML")->required()->check(CLI::ExistingFile);
   ros_map->add_option("--out", import_out, "Run folder to write (replaced atomically)")->required();
   ros_map->add_option("--floor", request.floor, "Floor name")->capture_default_str();
+
+  // auf pairs
+  auto* pairs = app.add_subcommand("pairs", "Print the dual-band BSSID pairs of a log, from the BSSIDs alone");
+  std::string pairs_format = "scanlog";
+  std::vector<std::string> pairs_inputs;
+  pairs->add_option("scans", pairs_inputs, "Scan file(s) or folder(s)")->required()->expected(1, -1);
+  pairs->add_option("--format", pairs_format, "Input format, as for `auf import`")->capture_default_str();
+  pairs->add_option("--ap-list", request.ap_list, "auf-wide: the AP list");
+  pairs->add_option("--pairs", request.pairs, "Pair table CSV applied first")->check(CLI::ExistingFile);
+
+  // auf export
+  auto* export_run = app.add_subcommand("export", "Export a run's fingerprint databases and GP maps in open formats");
+  std::string export_run_dir, export_format = "csv", export_out;
+  export_run->add_option("run", export_run_dir, "Run folder")->required();
+  export_run->add_option("--format", export_format, "csv, json or geojson")->capture_default_str();
+  export_run->add_option("--out", export_out, "Folder to write (replaced atomically)")->required();
 
   // auf study radio
   auto* study = app.add_subcommand("study", "Run a study of the paper in the simulated world");
@@ -273,16 +314,31 @@ int main(int argc, char** argv) {
       bar.Finish();
       PrintFinished(folder);
     } else if (*import) {
-      request.format = *scanlog ? "scanlog" : *wide ? "auf-wide" : "ros-map";
+      for (CLI::App* sub : {scanlog, wide, wigle, uji_wide, uji_lib, um_dsi, msft, auf_export, ros_map}) {
+        if (*sub) request.format = sub->get_name();
+      }
       const auto parsed = auf::ParseSurveyMethod(method);
       if (!parsed) {
         throw auf::ConfigError("--method '" + method +
                                "': must be without-sojourn, with-sojourn, resurvey or unspecified");
       }
       request.method = *parsed;
+      request.scans.assign(scan_inputs.begin(), scan_inputs.end());
+      request.tests.assign(test_inputs.begin(), test_inputs.end());
+      request.recover = !no_recovery;
+      if (pose_format != "csv" && pose_format != "tum") throw auf::ConfigError("--pose-format '" + pose_format + "': tum or csv");
+      request.pose_format = pose_format == "tum" ? auf::TrajectoryFormat::kTum : auf::TrajectoryFormat::kCsv;
       const auto folder = auf::gui::RunImport(request, import_out, HooksFor(bar));
       bar.Finish();
       PrintFinished(folder);
+    } else if (*pairs) {
+      request.format = pairs_format;
+      request.scans.assign(pairs_inputs.begin(), pairs_inputs.end());
+      std::cout << auf::gui::PairsTable(request);
+    } else if (*export_run) {
+      for (const auto& file : auf::gui::ExportRun(export_run_dir, export_format, export_out)) {
+        std::printf("%s\n", std::filesystem::absolute(file).string().c_str());
+      }
     } else if (*compare) {
       const std::vector<std::filesystem::path> dirs(compare_runs.begin(), compare_runs.end());
       const auto html = auf::gui::CompareRunFolders(dirs, compare_out);

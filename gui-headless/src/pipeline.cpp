@@ -30,6 +30,7 @@
 #include "auf/robot/world/floor_generator.hpp"
 #include "auf/reports/compare.hpp"
 #include "auf/reports/report.hpp"
+#include "import_command.hpp"
 #include "recovery_stage.hpp"
 #include "run_commit.hpp"
 #include "stopwatch.hpp"
@@ -346,56 +347,71 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
   if (request.floor.empty() || request.floor.find_first_of("/\\. \t") != std::string::npos) {
     throw ConfigError("--floor '" + request.floor + "': use letters, digits, '-' and '_' only");
   }
-  ScanLog log;
-  hooks.Report("reading " + request.scans.string(), 0.0);
-  if (request.format == "ros-map") {
-    return ImportMapOnly(request, out_dir);
-  }
-  if (request.format == "scanlog") {
-    ScanLogReadOptions options;
-    if (!request.ap_table.empty()) options.known_aps = ReadApTableCsv(request.ap_table);
-    log = ReadScanLogCsv(request.scans, options);
-  } else if (request.format == "auf-wide") {
-    if (request.ap_list.empty()) throw ConfigError("import auf-wide: --ap-list is required");
-    log = ReadAufWideCsv(request.scans, request.ap_list);
-  } else {
-    throw ConfigError("import: unknown format '" + request.format +
-                      "' (scanlog, auf-wide, ros-map)");
-  }
-  OccupancyGrid map;
-  if (!request.map.empty()) map = ReadRosMap(request.map);
+  if (request.format == "ros-map") return ImportMapOnly(request, out_dir);
+  if (request.format == "auf-export") return ImportExport(request, out_dir);
+  hooks.Report("reading " + (request.scans.empty() ? std::string() : request.scans.front().string()), 0.0);
+  ImportedLogs imported = ReadImport(request);
 
   RunWriter writer(out_dir);
   writer.manifest()["job"] = "import";
   writer.manifest()["import"] = {{"format", request.format},
                                  {"floor", request.floor},
                                  {"day", request.day},
-                                 {"method", std::string(SurveyMethodName(request.method))}};
-  for (const fs::path& input : {request.scans, request.ap_list, request.ap_table, request.map}) {
+                                 {"method", std::string(SurveyMethodName(request.method))},
+                                 {"strict", request.strict},
+                                 {"recover", request.recover},
+                                 {"pose_latency_s", request.pose_latency_s}};
+  for (const auto* list : {&request.scans, &request.tests}) {
+    for (const fs::path& input : *list) {
+      if (fs::is_regular_file(input)) writer.RecordInputFile(input);
+    }
+  }
+  for (const fs::path& input : {request.ap_list, request.ap_table, request.pairs, request.map, request.poses}) {
     if (!input.empty()) writer.RecordInputFile(input);
   }
-  StoreFloor(writer, request.floor, map, log.aps);
-  Survey survey;
-  survey.floor = request.floor;
-  survey.day = request.day;
-  survey.method = request.method;
-  survey.duration_s = log.scans.back().t_s - log.scans.front().t_s;
-  std::size_t readings = 0;
-  for (const Scan& scan : log.scans) readings += scan.readings.size();
-  survey.scans = std::move(log.scans);
-  writer.database().WriteSurvey(survey);
-
+  WriteFileAtomically(writer.staging_dir() / "floors" / "pairs.csv", FormatPairTable(imported.radios, imported.pairing));
   Metrics& metrics = writer.metrics();
-  const std::string prefix = "import." + request.floor;
-  std::size_t dual = 0;
-  for (const AccessPoint& ap : log.aps.aps()) dual += ap.IsDualBand() ? 1 : 0;
-  metrics.Set(prefix + ".scans", static_cast<double>(survey.scans.size()));
-  metrics.Set(prefix + ".readings", static_cast<double>(readings));
-  metrics.Set(prefix + ".readings_lost", static_cast<double>(log.readings_lost));
-  metrics.Set(prefix + ".aps", static_cast<double>(log.aps.size()));
-  metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
-  metrics.Set(prefix + ".duration_min", survey.duration_s / 60.0);
-  if (!map.empty()) MapMetrics(metrics, "floor." + request.floor, map);
+  Rng rng(1);
+  for (std::size_t f = 0; f < imported.floors.size(); ++f) {
+    ImportedFloor& floor = imported.floors[f];
+    // The import as read (before the stage leaves rare radios out of the stored floor).
+    const std::string prefix = "import." + floor.name;
+    std::size_t readings = 0, lost = 0;
+    for (const Scan& scan : floor.survey.scans) {
+      readings += scan.readings.size();
+      for (const Reading& r : scan.readings) lost += r.rssi_dbm ? 0 : 1;
+    }
+    std::size_t dual = 0;
+    for (const AccessPoint& ap : floor.survey.aps.aps()) dual += ap.IsDualBand() ? 1 : 0;
+    const double duration_s = floor.survey.scans.back().t_s - floor.survey.scans.front().t_s;
+    metrics.Set(prefix + ".scans", static_cast<double>(floor.survey.scans.size()));
+    metrics.Set(prefix + ".readings", static_cast<double>(readings));
+    metrics.Set(prefix + ".readings_lost", static_cast<double>(lost));
+    metrics.Set(prefix + ".aps", static_cast<double>(floor.survey.aps.size()));
+    metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
+    metrics.Set(prefix + ".duration_min", duration_s / 60.0);
+    const RealDataStageParams stage;
+    if (request.recover) PruneRareRadios(&floor, stage.min_radio_scans, &imported.diagnostics);
+    StoreFloor(writer, floor.name, floor.map, floor.survey.aps);
+    Survey survey;
+    survey.floor = floor.name;
+    survey.day = request.day;
+    survey.method = request.method;
+    survey.duration_s = duration_s;
+    survey.scans = floor.survey.scans;
+    writer.database().WriteSurvey(survey);
+    if (!floor.map.empty()) MapMetrics(metrics, "floor." + floor.name, floor.map);
+    if (request.recover) {
+      hooks.Report("recovery " + floor.name, (static_cast<double>(f) + 0.5) / static_cast<double>(imported.floors.size()));
+      RecoverImportedFloor(writer, std::move(floor), stage, rng.Fork("floor" + std::to_string(f)));
+    }
+  }
+  metrics.Set("import.rows_skipped", static_cast<double>(imported.diagnostics.rows_skipped));
+  for (const auto& [reason, count] : imported.diagnostics.excluded) {
+    metrics.Set("import.excluded." + reason, static_cast<double>(count));
+  }
+  imported.summary["excluded"] = imported.diagnostics.excluded;
+  WriteFileAtomically(writer.staging_dir() / "studies" / "import.json", imported.summary.dump(1) + "\n");
   metrics.Set("compute.total_s", total.Seconds());
   writer.RecordTiming("total", total.Seconds());
   CommitWithReport(writer);

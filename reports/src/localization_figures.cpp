@@ -79,6 +79,8 @@ std::vector<Panel> CdfPanels(const std::string& figure, const std::string& floor
       }
     }
     if (spec.series.empty()) continue;
+    const bool any_pf = std::any_of(spec.series.begin(), spec.series.end(), [](const render::Series& c) { return c.dashed; });
+    if (!any_pf) spec.title = floor + ": " + title;  // test scans at reference points: no filter
     spec.x.max = std::max(5.0, std::ceil(longest * 1.3));
     panels.push_back(FigureSink::Chart(floor + " " + title, figure + "-" + family + "-" + floor, spec));
   }

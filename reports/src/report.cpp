@@ -62,6 +62,7 @@ constexpr FigureInfo kFigures[] = {
     {"table-localization", "localization", "Localization error statistics per database and algorithm.", "localization"},
     {"table-time-energy", "time-energy", "Survey time and energy per component, AuF vs baseline (paper Tables 1-2).", "survey execution"},
     {"table-compute", "compute", "Computation time per stage.", ""},
+    {"table-import", "real-data", "What an import of real logs read, skipped, excluded and paired into dual-band APs.", "an import of real logs (auf import)"},
     {"table-authors", "real-data", "auf's signal recovery on the AuF authors' own robot surveys against their outputs: recovered lost readings, abnormal flags and the GP map.", "the comparison with the authors (auf recover-authors --out)"},
     {"table-authors-localization", "real-data", "The authors' test walk localized by auf on each database's map, beside the authors' own results.", "the comparison with the authors (auf recover-authors --out)"},
     {"authors-map", "real-data", "auf's GP map against the authors' at their grid points, every AP and band.", "the comparison with the authors (auf recover-authors --out)"},
@@ -76,7 +77,7 @@ constexpr SectionInfo kSections[] = {
     {"lost-signal", "3. Lost-signal recovery"},     {"abnormal-signal", "4. Abnormal-signal recovery"},
     {"fingerprint-map", "5. Fingerprint map"},      {"localization", "6. Localization"},
     {"time-energy", "7. Time and energy"},          {"compute", "8. Computation cost"},
-    {"real-data", "9. The AuF authors' surveys"},
+    {"real-data", "9. Real data: imports and the AuF authors' surveys"},
 };
 
 // ---- HTML pieces ------------------------------------------------------------------------------
@@ -233,6 +234,7 @@ BuiltReport BuildRunReport(const RunFolder& run) {
   detail::AddRecoveryFigures(run, floors, sink);
   detail::AddRadioStudyFigures(run, floors, sink);
   detail::AddAuthorsFigures(run, sink);
+  detail::AddImportFigures(run, sink);
   detail::AddLocalizationFigures(run, floors, sink);
   std::map<std::string, std::string> blocks = sink.blocks();
   {

@@ -52,6 +52,9 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
 /// studies/authors.json, if the run has it (`auf recover-authors --out`).
 void AddAuthorsFigures(const RunFolder& run, FigureSink& sink);
 
+/// fig-table-import from studies/import.json, if the run is an import (`auf import`).
+void AddImportFigures(const RunFolder& run, FigureSink& sink);
+
 /// The localization CDFs (paper Figs. 11-13), fig-table-localization and fig-error-map from the
 /// run's error samples and floors/NAME_localization.json.
 void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink);

@@ -132,9 +132,10 @@ TEST(Pipeline, ScanLogImportRoundTripsThroughTheStore) {
                              "103,1,0,aa:bb:cc:00:00:00,2.4,-43\n103,1,0,aa:bb:cc:00:00:10,5,-51\n");
   ImportRequest request;
   request.format = "scanlog";
-  request.scans = dir / "log.csv";
+  request.scans = {dir / "log.csv"};
   request.ap_table = dir / "aps.csv";
   request.floor = "lab";
+  request.recover = false;  // two scans: nothing to fit
   request.method = SurveyMethod::kWithoutSojourn;
   RunImport(request, dir / "run");
   const RunFolder run(dir / "run");
@@ -145,7 +146,7 @@ TEST(Pipeline, ScanLogImportRoundTripsThroughTheStore) {
   ASSERT_EQ(surveys.size(), 1u);
   EXPECT_EQ(surveys[0].method, SurveyMethod::kWithoutSojourn);
   EXPECT_DOUBLE_EQ(surveys[0].duration_s, 3.0);
-  EXPECT_EQ(surveys[0].scans, ReadScanLogCsv(dir / "log.csv", {ReadApTableCsv(dir / "aps.csv")}).scans);
+  EXPECT_EQ(surveys[0].scans, ReadScanLogCsv(dir / "log.csv", {ReadApTableCsv(dir / "aps.csv"), {}}).scans);
 }
 
 TEST(Cli, DemoTwiceWithTheSameSeedGivesTheSameMetricsAndDatabase) {

@@ -26,12 +26,32 @@ Bssid ParseBssidField(const FieldContext& at, std::string_view field, std::strin
   return *bssid;
 }
 
-void SortScans(std::vector<Scan>* scans) {
-  std::stable_sort(scans->begin(), scans->end(),
-                   [](const Scan& a, const Scan& b) { return a.t_s < b.t_s; });
-}
-
 }  // namespace
+
+Bssid StandInBssid(std::uint32_t index) { return Bssid(0x02af00000000ull | index); }
+
+void SortScanLog(ScanLog* log) {
+  AUF_CHECK(log->floor_of_scan.empty() || log->floor_of_scan.size() == log->scans.size())
+      << log->floor_of_scan.size() << " floors for " << log->scans.size() << " scans";
+  if (std::is_sorted(log->scans.begin(), log->scans.end(),
+                     [](const Scan& a, const Scan& b) { return a.t_s < b.t_s; })) {
+    return;
+  }
+  std::vector<std::size_t> order(log->scans.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return log->scans[a].t_s < log->scans[b].t_s;
+  });
+  std::vector<Scan> scans;
+  std::vector<std::string> floors;
+  scans.reserve(order.size());
+  for (const std::size_t i : order) {
+    scans.push_back(std::move(log->scans[i]));
+    if (!log->floor_of_scan.empty()) floors.push_back(std::move(log->floor_of_scan[i]));
+  }
+  log->scans = std::move(scans);
+  log->floor_of_scan = std::move(floors);
+}
 
 // ---- Long scan-log CSV ---------------------------------------------------------------------
 
@@ -50,9 +70,8 @@ ScanLog ParseScanLogCsv(std::string text, const std::string& label,
   const std::size_t header_line = cursor.line_number();
 
   std::map<std::string, std::size_t> column;
-  static const std::set<std::string> kKnown = {"t_s",      "x_m",   "y_m",     "yaw_rad", "bssid",
-                                               "band",     "freq_mhz", "rssi_dbm", "scan_id",
-                                               "ssid"};
+  static const std::set<std::string> kKnown = {"t_s",  "x_m",      "y_m",      "yaw_rad", "bssid",
+                                               "band", "freq_mhz", "rssi_dbm", "scan_id", "ssid"};
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (!kKnown.count(header[i])) {
       throw InputError(label, header_line, header[i],
@@ -87,109 +106,113 @@ ScanLog ParseScanLogCsv(std::string text, const std::string& label,
   std::set<std::pair<int, int>> seen_in_scan;
 
   while (cursor.NextContent(&line)) {
-    const FieldContext at{label, cursor.line_number()};
-    const std::vector<std::string> fields = SplitCsvLine(line, label, at.line);
-    if (fields.size() != header.size()) {
-      throw InputError(label, at.line, "",
-                       "has " + std::to_string(fields.size()) + " columns, the header has " +
-                           std::to_string(header.size()));
-    }
-    const double t_s = io_detail::ParseFiniteDouble(at, "t_s", fields[column["t_s"]]);
-    const double x_m = io_detail::ParseFiniteDouble(at, "x_m", fields[column["x_m"]]);
-    const double y_m = io_detail::ParseFiniteDouble(at, "y_m", fields[column["y_m"]]);
-    const double yaw_rad =
-        yaw_col ? io_detail::ParseFiniteDouble(at, "yaw_rad", fields[*yaw_col]) : 0.0;
-    const Bssid bssid = ParseBssidField(at, "bssid", fields[column["bssid"]]);
-
-    std::optional<Band> band;
-    if (band_col && !fields[*band_col].empty()) {
-      band = ParseBand(fields[*band_col]);
-      if (!band) {
-        throw InputError(label, at.line, "band",
-                         "= '" + fields[*band_col] + "': must be 2.4 or 5");
+    options.policy.Row([&] {
+      const FieldContext at{label, cursor.line_number()};
+      const std::vector<std::string> fields = SplitCsvLine(line, label, at.line);
+      if (fields.size() != header.size()) {
+        throw InputError(label, at.line, "",
+                         "has " + std::to_string(fields.size()) + " columns, the header has " +
+                             std::to_string(header.size()));
       }
-    }
-    if (freq_col && !fields[*freq_col].empty()) {
-      const double freq_mhz = io_detail::ParseFiniteDouble(at, "freq_mhz", fields[*freq_col]);
-      const auto from_freq = BandFromFrequencyMhz(freq_mhz);
-      if (!from_freq) {
-        throw InputError(label, at.line, "freq_mhz",
-                         "= '" + fields[*freq_col] +
-                             "': not a 2.4 GHz (2400-2500) or 5 GHz (4900-5900) channel");
-      }
-      if (band && *band != *from_freq) {
-        throw InputError(label, at.line, "freq_mhz",
-                         "= '" + fields[*freq_col] + "': contradicts band " +
-                             std::string(BandName(*band)));
-      }
-      band = from_freq;
-    }
-    if (!band) throw InputError(label, at.line, "band", "is empty: give band or freq_mhz");
+      const double t_s = io_detail::ParseFiniteDouble(at, "t_s", fields[column["t_s"]]);
+      const double x_m = io_detail::ParseFiniteDouble(at, "x_m", fields[column["x_m"]]);
+      const double y_m = io_detail::ParseFiniteDouble(at, "y_m", fields[column["y_m"]]);
+      const double yaw_rad =
+          yaw_col ? io_detail::ParseFiniteDouble(at, "yaw_rad", fields[*yaw_col]) : 0.0;
+      const Bssid bssid = ParseBssidField(at, "bssid", fields[column["bssid"]]);
 
-    std::optional<double> rssi;
-    if (!fields[column["rssi_dbm"]].empty()) {
-      rssi = io_detail::ParseRssiDbm(at, "rssi_dbm", fields[column["rssi_dbm"]]);
-    }
-
-    // Which scan does this row belong to?
-    bool new_scan = scans.empty();
-    if (scan_col) {
-      const long long id = io_detail::ParseInteger(at, "scan_id", fields[*scan_col]);
-      if (!current_scan_id || id != *current_scan_id) {
-        if (finished_scan_ids.count(id)) {
-          throw InputError(label, at.line, "scan_id",
-                           "= '" + fields[*scan_col] + "': rows of one scan must be consecutive");
+      std::optional<Band> band;
+      if (band_col && !fields[*band_col].empty()) {
+        band = ParseBand(fields[*band_col]);
+        if (!band) {
+          throw InputError(label, at.line, "band",
+                           "= '" + fields[*band_col] + "': must be 2.4 or 5");
         }
-        if (current_scan_id) finished_scan_ids.insert(*current_scan_id);
-        current_scan_id = id;
-        new_scan = true;
       }
-    } else if (!scans.empty()) {
-      const Scan& last = scans.back();
-      new_scan = last.t_s != t_s || last.pose_in_map.position_m.x() != x_m ||
-                 last.pose_in_map.position_m.y() != y_m;
-    }
-    if (new_scan) {
-      Scan scan;
-      scan.t_s = t_s;
-      scan.pose_in_map.position_m = Point2d(x_m, y_m);
-      scan.pose_in_map.yaw_rad = yaw_rad;
-      scans.push_back(std::move(scan));
-      seen_in_scan.clear();
-    } else if (scan_col && scans.back().t_s != t_s) {
-      throw InputError(label, at.line, "t_s",
-                       "= '" + fields[column["t_s"]] + "': differs within scan_id " +
-                           fields[*scan_col]);
-    }
+      if (freq_col && !fields[*freq_col].empty()) {
+        const double freq_mhz = io_detail::ParseFiniteDouble(at, "freq_mhz", fields[*freq_col]);
+        const auto from_freq = BandFromFrequencyMhz(freq_mhz);
+        if (!from_freq) {
+          throw InputError(label, at.line, "freq_mhz",
+                           "= '" + fields[*freq_col] +
+                               "': not a 2.4 GHz (2400-2500) or 5 GHz (4900-5900) channel");
+        }
+        if (band && *band != *from_freq) {
+          throw InputError(
+              label, at.line, "freq_mhz",
+              "= '" + fields[*freq_col] + "': contradicts band " + std::string(BandName(*band)));
+        }
+        band = from_freq;
+      }
+      if (!band) throw InputError(label, at.line, "band", "is empty: give band or freq_mhz");
 
-    // Which AP radio?
-    int ap_index = -1;
-    if (const auto found = log.aps.Find(bssid)) {
-      if (found->second != *band) {
-        throw InputError(label, at.line, "band",
-                         "BSSID " + bssid.ToString() + " is the " +
-                             std::string(BandName(found->second)) + " GHz radio of AP '" +
-                             log.aps[static_cast<std::size_t>(found->first)].name +
-                             "', row says " + std::string(BandName(*band)) + " GHz");
+      std::optional<double> rssi;
+      if (!fields[column["rssi_dbm"]].empty()) {
+        rssi = io_detail::ParseRssiDbm(at, "rssi_dbm", fields[column["rssi_dbm"]]);
       }
-      ap_index = found->first;
-    } else {
-      AccessPoint ap;
-      ap.name = bssid.ToString();
-      if (ssid_col) ap.ssid = fields[*ssid_col];
-      ap.bssid[BandIndex(*band)] = bssid;
-      ap_index = log.aps.Add(std::move(ap));
-    }
-    if (!seen_in_scan.emplace(ap_index, BandIndex(*band)).second) {
-      throw InputError(label, at.line, "bssid",
-                       "= '" + bssid.ToString() + "': appears twice in one scan");
-    }
-    scans.back().readings.push_back(Reading{ap_index, *band, rssi});
-    if (!rssi) ++log.readings_lost;
+
+      // Which scan does this row belong to?
+      bool new_scan = scans.empty();
+      if (scan_col) {
+        const long long id = io_detail::ParseInteger(at, "scan_id", fields[*scan_col]);
+        if (!current_scan_id || id != *current_scan_id) {
+          if (finished_scan_ids.count(id)) {
+            throw InputError(label, at.line, "scan_id",
+                             "= '" + fields[*scan_col] + "': rows of one scan must be consecutive");
+          }
+          if (current_scan_id) finished_scan_ids.insert(*current_scan_id);
+          current_scan_id = id;
+          new_scan = true;
+        }
+      } else if (!scans.empty()) {
+        const Scan& last = scans.back();
+        new_scan = last.t_s != t_s || last.pose_in_map.position_m.x() != x_m ||
+                   last.pose_in_map.position_m.y() != y_m;
+      }
+      if (new_scan) {
+        Scan scan;
+        scan.t_s = t_s;
+        scan.pose_in_map.position_m = Point2d(x_m, y_m);
+        scan.pose_in_map.yaw_rad = yaw_rad;
+        scans.push_back(std::move(scan));
+        seen_in_scan.clear();
+      } else if (scan_col && scans.back().t_s != t_s) {
+        throw InputError(
+            label, at.line, "t_s",
+            "= '" + fields[column["t_s"]] + "': differs within scan_id " + fields[*scan_col]);
+      }
+
+      // Which AP radio?
+      int ap_index = -1;
+      if (const auto found = log.aps.Find(bssid)) {
+        if (found->second != *band) {
+          throw InputError(label, at.line, "band",
+                           "BSSID " + bssid.ToString() + " is the " +
+                               std::string(BandName(found->second)) + " GHz radio of AP '" +
+                               log.aps[static_cast<std::size_t>(found->first)].name +
+                               "', row says " + std::string(BandName(*band)) + " GHz");
+        }
+        ap_index = found->first;
+      } else {
+        AccessPoint ap;
+        ap.name = bssid.ToString();
+        if (ssid_col) ap.ssid = fields[*ssid_col];
+        ap.bssid[BandIndex(*band)] = bssid;
+        ap_index = log.aps.Add(std::move(ap));
+      }
+      if (!seen_in_scan.emplace(ap_index, BandIndex(*band)).second) {
+        throw InputError(label, at.line, "bssid",
+                         "= '" + bssid.ToString() + "': appears twice in one scan");
+      }
+      scans.back().readings.push_back(Reading{ap_index, *band, rssi});
+      if (!rssi) ++log.readings_lost;
+    });
   }
+  // A row that failed after opening its scan leaves the scan empty.
+  std::erase_if(scans, [](const Scan& scan) { return scan.readings.empty(); });
   if (scans.empty()) throw InputError(label, header_line, "", "header only: no readings");
-  SortScans(&scans);
   log.scans = std::move(scans);
+  SortScanLog(&log);
   return log;
 }
 
@@ -204,10 +227,11 @@ void WriteScanLogCsv(std::ostream& out, const std::vector<Scan>& scans, const Ap
           << "reading of AP " << reading.ap << " with " << aps.size() << " APs";
       const AccessPoint& ap = aps[static_cast<std::size_t>(reading.ap)];
       const auto& bssid = ap.bssid[BandIndex(reading.band)];
-      AUF_CHECK(bssid.has_value()) << "AP '" << ap.name << "' has no " << BandName(reading.band)
-                                   << " GHz BSSID";
-      out << s << ',' << FormatDouble(scan.t_s) << ',' << FormatDouble(scan.pose_in_map.position_m.x())
-          << ',' << FormatDouble(scan.pose_in_map.position_m.y()) << ','
+      AUF_CHECK(bssid.has_value())
+          << "AP '" << ap.name << "' has no " << BandName(reading.band) << " GHz BSSID";
+      out << s << ',' << FormatDouble(scan.t_s) << ','
+          << FormatDouble(scan.pose_in_map.position_m.x()) << ','
+          << FormatDouble(scan.pose_in_map.position_m.y()) << ','
           << FormatDouble(scan.pose_in_map.yaw_rad) << ',' << bssid->ToString() << ','
           << BandName(reading.band) << ','
           << (reading.rssi_dbm ? FormatDouble(*reading.rssi_dbm) : std::string()) << ','
@@ -242,13 +266,14 @@ std::vector<Bssid> ReadAufApList(const std::filesystem::path& path) {
 }
 
 ScanLog ReadAufWideCsv(const std::filesystem::path& csv_path,
-                       const std::filesystem::path& ap_list_path) {
+                       const std::filesystem::path& ap_list_path, const ImportPolicy& policy) {
   const std::vector<Bssid> bssids = ReadAufApList(ap_list_path);
-  return ParseAufWideCsv(io_detail::ReadFileText(csv_path), csv_path.string(), bssids);
+  return ParseAufWideCsv(io_detail::ReadFileText(csv_path), csv_path.string(), bssids, policy);
 }
 
 ScanLog ParseAufWideCsv(std::string text, const std::string& label,
-                        const std::vector<Bssid>& bssids_in_column_order) {
+                        const std::vector<Bssid>& bssids_in_column_order,
+                        const ImportPolicy& policy) {
   AUF_CHECK(!bssids_in_column_order.empty() && bssids_in_column_order.size() % 2 == 0)
       << "need 2N BSSIDs, got " << bssids_in_column_order.size();
   const std::size_t n = bssids_in_column_order.size() / 2;
@@ -264,40 +289,40 @@ ScanLog ParseAufWideCsv(std::string text, const std::string& label,
   LineCursor cursor(std::move(text), label);
   std::string_view line;
   while (cursor.NextContent(&line)) {
-    const FieldContext at{label, cursor.line_number()};
-    const std::vector<std::string> fields = SplitCsvLine(line, label, at.line);
-    if (fields.size() != expected_columns) {
-      throw InputError(label, at.line, "",
-                       "has " + std::to_string(fields.size()) + " columns, expected " +
-                           std::to_string(expected_columns) + " (t, x, y, " + std::to_string(n) +
-                           " x 2.4 GHz, " + std::to_string(n) + " x 5 GHz)");
-    }
-    Scan scan;
-    scan.t_s = io_detail::ParseFiniteDouble(at, "t", fields[0]);
-    scan.pose_in_map.position_m =
-        Point2d(io_detail::ParseFiniteDouble(at, "x", fields[1]),
-                io_detail::ParseFiniteDouble(at, "y", fields[2]));
-    scan.readings.reserve(2 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (Band band : kBands) {
-        const std::size_t col = 3 + i + (band == Band::k5G ? n : 0);
-        const std::string field_name =
-            "rssi[" + log.aps[i].name + "," + std::string(BandName(band)) + "] (column " +
-            std::to_string(col + 1) + ")";
-        const double value = io_detail::ParseFiniteDouble(at, field_name, fields[col]);
-        std::optional<double> rssi;
-        if (value != kLostSignalDbm) {
-          rssi = io_detail::ParseRssiDbm(at, field_name, fields[col]);
-        } else {
-          ++log.readings_lost;
-        }
-        scan.readings.push_back(Reading{static_cast<int>(i), band, rssi});
+    policy.Row([&] {
+      const FieldContext at{label, cursor.line_number()};
+      const std::vector<std::string> fields = SplitCsvLine(line, label, at.line);
+      if (fields.size() != expected_columns) {
+        throw InputError(label, at.line, "",
+                         "has " + std::to_string(fields.size()) + " columns, expected " +
+                             std::to_string(expected_columns) + " (t, x, y, " + std::to_string(n) +
+                             " x 2.4 GHz, " + std::to_string(n) + " x 5 GHz)");
       }
-    }
-    log.scans.push_back(std::move(scan));
+      Scan scan;
+      scan.t_s = io_detail::ParseFiniteDouble(at, "t", fields[0]);
+      scan.pose_in_map.position_m = Point2d(io_detail::ParseFiniteDouble(at, "x", fields[1]),
+                                            io_detail::ParseFiniteDouble(at, "y", fields[2]));
+      scan.readings.reserve(2 * n);
+      for (std::size_t i = 0; i < n; ++i) {
+        for (Band band : kBands) {
+          const std::size_t col = 3 + i + (band == Band::k5G ? n : 0);
+          const std::string field_name = "rssi[" + log.aps[i].name + "," +
+                                         std::string(BandName(band)) + "] (column " +
+                                         std::to_string(col + 1) + ")";
+          const double value = io_detail::ParseFiniteDouble(at, field_name, fields[col]);
+          std::optional<double> rssi;
+          if (value != kLostSignalDbm) rssi = io_detail::ParseRssiDbm(at, field_name, fields[col]);
+          scan.readings.push_back(Reading{static_cast<int>(i), band, rssi});
+        }
+      }
+      std::size_t lost = 0;
+      for (const Reading& r : scan.readings) lost += r.rssi_dbm ? 0 : 1;
+      log.readings_lost += lost;
+      log.scans.push_back(std::move(scan));
+    });
   }
   if (log.scans.empty()) throw InputError(label, 0, "", "file is empty: expected scan rows");
-  SortScans(&log.scans);
+  SortScanLog(&log);
   return log;
 }
 

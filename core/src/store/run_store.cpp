@@ -54,6 +54,15 @@ CREATE TABLE db_values(database_id INTEGER NOT NULL REFERENCES databases(id),
                        PRIMARY KEY(database_id, location_idx, ap_idx, band)) WITHOUT ROWID;
 CREATE TABLE localization_errors(id INTEGER PRIMARY KEY, floor TEXT NOT NULL, database TEXT NOT NULL,
                                  algorithm TEXT NOT NULL, error_m REAL NOT NULL CHECK (error_m >= 0));
+CREATE TABLE fingerprint_maps(id INTEGER PRIMARY KEY, floor TEXT NOT NULL, name TEXT NOT NULL,
+                              ap_count INTEGER NOT NULL, UNIQUE(floor, name));
+CREATE TABLE map_points(map_id INTEGER NOT NULL REFERENCES fingerprint_maps(id), idx INTEGER NOT NULL,
+                        x_m REAL NOT NULL, y_m REAL NOT NULL, region INTEGER NOT NULL,
+                        PRIMARY KEY(map_id, idx));
+CREATE TABLE map_values(map_id INTEGER NOT NULL REFERENCES fingerprint_maps(id), point_idx INTEGER NOT NULL,
+                        ap_idx INTEGER NOT NULL, band TEXT NOT NULL, mean_dbm REAL NOT NULL,
+                        variance_db2 REAL NOT NULL,
+                        PRIMARY KEY(map_id, point_idx, ap_idx, band)) WITHOUT ROWID;
 CREATE TABLE metrics(key TEXT PRIMARY KEY, value REAL NOT NULL);
 CREATE TABLE timings(stage TEXT PRIMARY KEY, seconds REAL NOT NULL);
 )sql";
@@ -61,6 +70,8 @@ CREATE TABLE timings(stage TEXT PRIMARY KEY, seconds REAL NOT NULL);
 constexpr const char* kTables[] = {"scenario", "floors",       "access_points", "surveys",
                                    "trajectory", "scans",      "readings",      "databases",
                                    "db_locations", "db_values", "localization_errors", "metrics", "timings"};
+// Tables added by schema version 2 (absent from version-1 runs, which read as having no maps).
+constexpr const char* kTablesSince2[] = {"fingerprint_maps", "map_points", "map_values"};
 
 class Statement {
  public:
@@ -346,6 +357,67 @@ void RunDatabase::WriteDatabase(const StoredDatabase& stored) {
   }
 }
 
+void RunDatabase::WriteFingerprintMap(const StoredFingerprintMap& stored) {
+  const FingerprintMap& map = stored.map;
+  AUF_CHECK(map.region.size() == map.points_m.size()) << map.region.size() << " regions for " << map.points_m.size() << " points";
+  Statement(db_, "INSERT INTO fingerprint_maps(floor, name, ap_count) VALUES (?, ?, ?)", label_)
+      .Bind(1, std::string_view(stored.floor))
+      .Bind(2, std::string_view(stored.name))
+      .Bind(3, map.ap_count)
+      .Run();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  Statement point(db_, "INSERT INTO map_points(map_id, idx, x_m, y_m, region) VALUES (?, ?, ?, ?, ?)", label_);
+  Statement value(db_,
+                  "INSERT INTO map_values(map_id, point_idx, ap_idx, band, mean_dbm, variance_db2) "
+                  "VALUES (?, ?, ?, ?, ?, ?)",
+                  label_);
+  for (std::size_t p = 0; p < map.points_m.size(); ++p) {
+    point.Bind(1, id).Bind(2, p).Bind(3, map.points_m[p].x()).Bind(4, map.points_m[p].y()).Bind(5, map.region[p]).Run();
+    for (std::size_t a = 0; a < map.ap_count; ++a) {
+      for (Band band : kBands) {
+        const double mean = map.mean(p, a, band);
+        if (std::isnan(mean)) continue;  // no radio in this band
+        value.Bind(1, id).Bind(2, p).Bind(3, a).Bind(4, BandName(band)).Bind(5, mean)
+            .Bind(6, map.variance(p, a, band)).Run();
+      }
+    }
+  }
+}
+
+std::vector<StoredFingerprintMap> RunDatabase::ReadFingerprintMaps() const {
+  std::vector<StoredFingerprintMap> result;
+  if (schema_version() < 2) return result;
+  Statement query(db_, "SELECT id, floor, name, ap_count FROM fingerprint_maps ORDER BY id", label_);
+  Statement points(db_, "SELECT x_m, y_m, region FROM map_points WHERE map_id = ? ORDER BY idx", label_);
+  Statement values(db_, "SELECT point_idx, ap_idx, band, mean_dbm, variance_db2 FROM map_values WHERE map_id = ?", label_);
+  while (query.Step()) {
+    const std::int64_t id = query.Int(0);
+    std::vector<Point2d> xy;
+    std::vector<int> regions;
+    points.Bind(1, id);
+    while (points.Step()) {
+      xy.emplace_back(points.Real(0), points.Real(1));
+      regions.push_back(static_cast<int>(points.Int(2)));
+    }
+    points.Reset();
+    StoredFingerprintMap stored{query.Text(1), query.Text(2),
+                                FingerprintMap(std::move(xy), std::move(regions), static_cast<std::size_t>(query.Int(3)))};
+    FingerprintMap& map = stored.map;
+    values.Bind(1, id);
+    while (values.Step()) {
+      const auto p = static_cast<std::size_t>(values.Int(0));
+      const auto a = static_cast<std::size_t>(values.Int(1));
+      if (p >= map.points_m.size() || a >= map.ap_count) throw InputError(label_, 0, "map_values", "index out of range");
+      const std::size_t at = map.Offset(p, a, BandFromText(values.Text(2), label_));
+      map.mean_dbm[at] = values.Real(3);
+      map.variance_db2[at] = values.Real(4);
+    }
+    values.Reset();
+    result.push_back(std::move(stored));
+  }
+  return result;
+}
+
 void RunDatabase::WriteMetrics(const Metrics& metrics) {
   Statement insert(db_, "INSERT OR REPLACE INTO metrics(key, value) VALUES (?, ?)", label_);
   for (const auto& [key, v] : metrics.values()) insert.Bind(1, std::string_view(key)).Bind(2, v).Run();
@@ -538,6 +610,12 @@ std::map<std::string, std::int64_t> RunDatabase::TableCounts() const {
   for (const char* table : kTables) {
     Statement query(db_, (std::string("SELECT COUNT(*) FROM ") + table).c_str(), label_);
     counts[table] = query.Step() ? query.Int(0) : 0;
+  }
+  if (schema_version() >= 2) {
+    for (const char* table : kTablesSince2) {
+      Statement query(db_, (std::string("SELECT COUNT(*) FROM ") + table).c_str(), label_);
+      counts[table] = query.Step() ? query.Int(0) : 0;
+    }
   }
   return counts;
 }

@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "auf/core/intake/bssid_pairing.hpp"
+#include "auf/core/intake/scan_cleaning.hpp"
+#include "auf/core/io/dataset_formats.hpp"
 #include "auf/core/logging.hpp"
 #include "auf/core/scenario.hpp"
 #include "auf/core/types/survey.hpp"
@@ -35,21 +38,49 @@ std::filesystem::path RunScenario(const ScenarioParams& params, const std::files
                                   const std::filesystem::path& scenario_file,
                                   const ProgressHooks& hooks = {}, const ScenarioStages& stages = {});
 
-/// Input of `auf import`.
+/// Input of `auf import`: the format, its files, and how to clean, pair and process them.
 struct ImportRequest {
-  std::string format;                      ///< "scanlog", "auf-wide" or "ros-map".
-  std::filesystem::path scans;             ///< The scan file.
-  std::filesystem::path ap_list;           ///< auf-wide: the AP list (AP.txt).
-  std::filesystem::path ap_table;          ///< scanlog: optional AP table CSV pairing BSSIDs.
-  std::filesystem::path map;               ///< ROS map YAML of the floor (required for ros-map).
-  std::string floor = "F1";                ///< Floor name given to the import.
-  int day = 0;                             ///< Survey day.
+  /// scanlog, auf-wide, wigle, wide (UJIIndoorLoc / DSI / SODIndoorLoc), uji-lib, um-dsi, msft,
+  /// auf-export (a folder written by `auf export --format csv`), or ros-map (a map alone).
+  std::string format;
+  std::vector<std::filesystem::path> scans;  ///< Survey files or folders, appended in order.
+  std::vector<std::filesystem::path> tests;  ///< Test sets, each localized on the survey's maps.
+  std::filesystem::path ap_list;             ///< auf-wide: the AP list (AP.txt).
+  std::filesystem::path ap_table;            ///< scanlog: AP table CSV naming BSSIDs' APs.
+  std::filesystem::path pairs;               ///< A pair table CSV (bssid_24/bssid_5, ...).
+  std::filesystem::path map;                 ///< ROS map YAML of the floor (required for ros-map).
+  std::filesystem::path poses;               ///< A trajectory joined to the scans by time.
+  TrajectoryFormat pose_format = TrajectoryFormat::kCsv;
+  double pose_latency_s = 0.0;               ///< Scan time stamps lag the measurement by this.
+  std::string uji_set = "trn01";             ///< uji-lib: the survey set of each month folder...
+  std::string uji_test_set = "tst01";        ///< ...and the test set of each test folder.
+  std::string floor = "F1";                  ///< Floor name when the format has no floors.
+  int day = 0;                               ///< Survey day.
   SurveyMethod method = SurveyMethod::kUnspecified;
+  bool strict = false;                       ///< Reject a file on its first malformed row.
+  bool recover = true;                       ///< Recovery, GP maps and localization after import.
+  CleaningParams cleaning;
+  PairingParams pairing;
 };
 
-/// Imports a real log into a run folder. \throws auf::Error subclasses.
+/// Imports real logs into a run folder: reads the format (malformed rows skipped and counted
+/// unless `strict`), cleans, pairs BSSIDs, stores the surveys per floor, then (with `recover`)
+/// runs recovery, the GP maps and the localization of the test sets, and writes the report.
+/// studies/import.json and floors/F_pairs.csv say what was read, excluded and paired.
+/// \throws auf::Error subclasses; nothing is left under `out_dir` then.
 std::filesystem::path RunImport(const ImportRequest& request, const std::filesystem::path& out_dir,
                                 const ProgressHooks& hooks = {});
+
+/// `auf pairs`: the pair table of a log's radios, from their BSSIDs alone (a format's own pairing
+/// is undone first) and the pair table, if given; the formats and inputs are those of `auf import`.
+std::string PairsTable(const ImportRequest& request);
+
+/// `auf export RUN --format csv|json|geojson --out DIR`: the run's fingerprint databases and GP
+/// maps per location or grid point, AP and band (value, provenance; mean, variance), the AP
+/// tables, and (geojson) the grid points and locations in the map frame. The csv folder imports
+/// back (`auf import auf-export DIR`) with identical values. \returns the files written.
+std::vector<std::filesystem::path> ExportRun(const std::filesystem::path& run_dir, const std::string& format,
+                                             const std::filesystem::path& out_dir);
 
 /// Writes the report of an existing run folder (default `RUN/report.html`, figures beside it).
 /// \returns the HTML path. \throws IoError, InputError.

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "auf/core/io/import_diagnostics.hpp"
 #include "auf/core/types/access_point.hpp"
 #include "auf/core/types/scan.hpp"
 
@@ -38,13 +39,30 @@ struct ScanLog {
   ApTable aps;
   std::vector<Scan> scans;  ///< Sorted by t_s (stable).
   std::size_t readings_lost = 0;  ///< Readings with no value (explicitly lost).
+  /// Per scan, the floor the dataset gives it ("3", "B0F1"); empty when the format has none.
+  std::vector<std::string> floor_of_scan;
+  /// False when the dataset names radios by anonymous ids: their BSSIDs are then auf's stand-ins
+  /// (StandInBssid) and MAC rules (pairing, locally-administered exclusion) do not apply.
+  bool real_bssids = true;
+  /// False when the dataset does not say a radio's band: every radio is then taken as 2.4 GHz
+  /// until a pair table says otherwise.
+  bool bands_known = true;
 };
+
+/// The stand-in BSSID of a radio a dataset knows only by an id: `02:af:` + the 32-bit index, a
+/// locally administered address no vendor assigns.
+Bssid StandInBssid(std::uint32_t index);
+
+/// Sorts by t_s (stable), keeping floor_of_scan aligned.
+void SortScanLog(ScanLog* log);
 
 /// Options of the long-format reader.
 struct ScanLogReadOptions {
   /// Known APs (e.g. from an AP table or a pair table); a BSSID found in it gets that AP's index
   /// and band. Other BSSIDs become new single-band APs named after the BSSID.
   ApTable known_aps;
+  /// Malformed rows: thrown (strict, the default) or skipped and counted.
+  ImportPolicy policy;
 };
 
 /// Reads a long scan-log CSV. \throws IoError, InputError (file:line: field ...).
@@ -60,10 +78,11 @@ void WriteScanLogCsv(std::ostream& out, const std::vector<Scan>& scans, const Ap
 std::vector<Bssid> ReadAufApList(const std::filesystem::path& path);
 /// Reads an AuF wide CSV with its AP list. \throws IoError, InputError.
 ScanLog ReadAufWideCsv(const std::filesystem::path& csv_path,
-                       const std::filesystem::path& ap_list_path);
+                       const std::filesystem::path& ap_list_path, const ImportPolicy& policy = {});
 /// Same from text with given BSSIDs (2N, in column order).
 ScanLog ParseAufWideCsv(std::string text, const std::string& label,
-                        const std::vector<Bssid>& bssids_in_column_order);
+                        const std::vector<Bssid>& bssids_in_column_order,
+                        const ImportPolicy& policy = {});
 
 /// AP table CSV. \throws IoError, InputError.
 ApTable ReadApTableCsv(const std::filesystem::path& path);

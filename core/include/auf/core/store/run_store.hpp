@@ -4,7 +4,8 @@
 ///
 ///   run.sqlite     SQLite, versioned schema (see kRunSchemaVersion and run_store.cpp):
 ///                  scenario, floors, access points, surveys, trajectories, scans, readings,
-///                  fingerprint databases with provenance, localization errors, metrics, timings
+///                  fingerprint databases with provenance, GP fingerprint maps, localization
+///                  errors, metrics, timings
 ///   manifest.json  effective parameters, seed, program version, input file hashes, timings
 ///   metrics.json   flat dotted keys (Metrics)
 ///   floors/        per floor: ROS map (yaml + pgm) and the AP table CSV
@@ -24,6 +25,7 @@
 #include "auf/core/types/access_point.hpp"
 #include "auf/core/types/error_samples.hpp"
 #include "auf/core/types/fingerprint_database.hpp"
+#include "auf/core/types/fingerprint_map.hpp"
 #include "auf/core/types/occupancy_grid.hpp"
 #include "auf/core/types/survey.hpp"
 
@@ -32,7 +34,8 @@ struct sqlite3;
 namespace auf {
 
 /// Schema version written to `run.sqlite` (table `meta`, key `schema_version`).
-inline constexpr int kRunSchemaVersion = 1;
+/// Version 2 added the GP fingerprint maps; version-1 runs still read (without maps).
+inline constexpr int kRunSchemaVersion = 2;
 
 /// A floor as stored in a run.
 struct StoredFloor {
@@ -46,6 +49,13 @@ struct StoredDatabase {
   std::string floor;
   std::string name;
   FingerprintDatabase database;
+};
+
+/// A GP fingerprint map as stored in a run: mean and variance per grid point, AP and band.
+struct StoredFingerprintMap {
+  std::string floor;
+  std::string name;
+  FingerprintMap map;
 };
 
 /// Thin owner of an open SQLite connection with auf's schema.
@@ -66,6 +76,7 @@ class RunDatabase {
   /// \returns the survey id.
   std::int64_t WriteSurvey(const Survey& survey);
   void WriteDatabase(const StoredDatabase& database);
+  void WriteFingerprintMap(const StoredFingerprintMap& map);
   void WriteMetrics(const Metrics& metrics);
   /// \pre every error finite and >= 0.
   void WriteErrorSamples(const ErrorSamples& samples);
@@ -75,6 +86,7 @@ class RunDatabase {
   std::vector<StoredFloor> ReadFloors() const;
   std::vector<Survey> ReadSurveys() const;
   std::vector<StoredDatabase> ReadDatabases() const;
+  std::vector<StoredFingerprintMap> ReadFingerprintMaps() const;
   Metrics ReadMetrics() const;
   /// Every error group, in the order written.
   std::vector<ErrorSamples> ReadErrorSamples() const;
