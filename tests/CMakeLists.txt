@@ -46,7 +46,8 @@ target_link_libraries(auf_bench_localization PRIVATE auf_core benchmark::benchma
 
 # Parser fuzz targets (tests/fuzz/README.md). Here as corpus-replay programs under ctest, so every
 # build checks the corpus; with -DAUF_FUZZ=ON and clang, as libFuzzer targets (tests/fuzz/CMakeLists.txt).
-set(AUF_FUZZ_TARGETS scan_log auf_wide wigle wide_rssi msft trajectory uji_lib um_dsi export_csv tables)
+set(AUF_FUZZ_TARGETS scan_log auf_wide wigle wide_rssi msft trajectory uji_lib um_dsi export_csv tables
+                     ap_list ros_map scenario_yaml peer_csv)
 set(index 0)
 foreach(target_name IN LISTS AUF_FUZZ_TARGETS)
   math(EXPR index "${index} + 1")

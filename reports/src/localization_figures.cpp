@@ -98,7 +98,7 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
   std::ostringstream table;
   table << "<div id=\"fig-table-localization\"><table><thead><tr><th>floor</th><th>database</th><th>algorithm</th>"
         << "<th class=\"num\">scans</th><th class=\"num\">mean [m]</th><th class=\"num\">median [m]</th>"
-        << "<th class=\"num\">p80 [m]</th><th class=\"num\">p95 [m]</th><th class=\"num\">max [m]</th></tr></thead><tbody>";
+        << "<th class=\"num\">p75 [m]</th><th class=\"num\">p80 [m]</th><th class=\"num\">p95 [m]</th><th class=\"num\">max [m]</th></tr></thead><tbody>";
   const char* algorithms[] = {"knn", "knn_pf", "bayes", "bayes_pf"};
   for (const auto& [floor, samples] : by_floor) {
     auto add = [](std::vector<Panel>& to, std::vector<Panel> panels) {
@@ -119,7 +119,7 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
         const ErrorSummary s = SummarizeErrors(it->second->errors_m);
         table << "<tr><td>" << HtmlEscape(floor) << "</td><td>" << HtmlEscape(d.label) << "</td><td>" << algorithm
               << "</td><td class=\"num\">" << s.count << std::fixed << std::setprecision(2) << "</td><td class=\"num\">"
-              << s.mean_m << "</td><td class=\"num\">" << s.median_m << "</td><td class=\"num\">" << s.p80_m
+              << s.mean_m << "</td><td class=\"num\">" << s.median_m << "</td><td class=\"num\">" << s.p75_m << "</td><td class=\"num\">" << s.p80_m
               << "</td><td class=\"num\">" << s.p95_m << "</td><td class=\"num\">" << s.max_m << "</td></tr>";
       }
     }

@@ -123,17 +123,21 @@ TEST(ScanCleaning, DuplicatesLocalMacsAndStaleValues) {
     csv << s << ',' << s * 2 << ",0,0a:74:9c:2b:4d:1a,2.4," << -70 - s << '\n';            // multi-SSID AP ...
     csv << s << ',' << s * 2 << ",0,0e:74:9c:2b:4d:1a,2.4," << -71 - s << '\n';            // ... its sibling
   }
-  csv << "5,11,0,aa:bb:cc:00:00:20,2.4,-20\n";  // another scan with the last one's time stamp
+  csv << "0,0,0,aa:bb:cc:00:00:20,2.4,-20\n";   // the first scan written again, later
+  csv << "5,11,0,aa:bb:cc:00:00:20,2.4,-20\n";  // the last one's time stamp elsewhere: another device
   ScanLog log = ParseScanLogCsv(csv.str(), "c.csv");
-  ASSERT_EQ(log.scans.size(), 7u);
+  ASSERT_EQ(log.scans.size(), 8u);
   ImportDiagnostics diagnostics;
   CleanScanLog(&log, {}, &diagnostics);
-  EXPECT_EQ(log.scans.size(), 6u);
+  EXPECT_EQ(log.scans.size(), 7u);
   EXPECT_EQ(diagnostics.excluded.at("duplicate_timestamp.scans"), 1u);
   EXPECT_EQ(diagnostics.excluded.at("locally_administered_bssid.radios"), 1u);
   EXPECT_EQ(diagnostics.excluded.at("locally_administered_bssid.readings"), 6u);
   EXPECT_EQ(diagnostics.excluded.at("stale_reading.readings"), 4u);
-  for (const Scan& s : log.scans) EXPECT_EQ(s.readings.size(), s.t_s == 0 || s.t_s == 5 ? 4u : 3u) << s.t_s;
+  for (const Scan& s : log.scans) {
+    if (s.pose_in_map.position_m.x() == 11) continue;  // the other device's scan
+    EXPECT_EQ(s.readings.size(), s.t_s == 0 || s.t_s == 5 ? 4u : 3u) << s.t_s;
+  }
 }
 
 }  // namespace

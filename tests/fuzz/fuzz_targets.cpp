@@ -1,4 +1,4 @@
-// libFuzzer targets for every parser of user files (issue: real logs in). One source, one target
+// libFuzzer targets for every parser of user files. One source, one target
 // per parser, chosen by AUF_FUZZ_TARGET at compile time. Each input runs strict and lenient: an
 // auf::InputError or IoError is the expected answer to bad input; anything else (an
 // InternalError from a broken invariant, another exception, a sanitizer report) is a finding.
@@ -20,6 +20,9 @@
 #include "auf/core/intake/scan_cleaning.hpp"
 #include "auf/core/io/dataset_formats.hpp"
 #include "auf/core/io/fingerprint_export.hpp"
+#include "auf/core/io/map_io.hpp"
+#include "auf/core/io/peer_csv.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/io/scan_logs.hpp"
 
 namespace {
@@ -132,8 +135,30 @@ void RunOnce(const std::string& text, bool strict) {
   } catch (const ConfigError&) {
   }
   (void)ParsePairTableCsv(parts[1], "pairs.csv");
+#elif AUF_FUZZ_TARGET == 11
+  const Scratch scratch;
+  scratch.Write("AP.txt", text);
+  (void)ReadAufApList(scratch.dir / "AP.txt");
+#elif AUF_FUZZ_TARGET == 12
+  const Scratch scratch;
+  const auto parts = Parts(text, 2);
+  scratch.Write("map.yaml", parts[0]);
+  scratch.Write("map.pgm", parts[1]);
+  (void)ReadRosMap(scratch.dir / "map.yaml");
+#elif AUF_FUZZ_TARGET == 13
+  (void)ParseScenarioYaml(text, "fuzz.yaml");
+#elif AUF_FUZZ_TARGET == 14
+  const Scratch scratch;
+  const auto parts = Parts(text, 2);
+  scratch.Write("scans.csv", parts[0]);
+  scratch.Write("floor.json", parts[1]);
+  try {
+    (void)ReadPeerScans(scratch.dir / "scans.csv", strict);
+  } catch (const InputError&) {
+  }
+  (void)ReadPeerFloor(scratch.dir / "floor.json");
 #else
-#error "AUF_FUZZ_TARGET must be 1..10"
+#error "AUF_FUZZ_TARGET must be 1..14"
 #endif
   (void)diagnostics.Summary();
 }

@@ -148,6 +148,37 @@ TEST(Import, StrictRejectsAMalformedRowThatLenientSkipsAndCounts) {
   EXPECT_NE(summary["skipped_messages"][0].get<std::string>().find("survey.csv:2: field 'rssi_dbm'"), std::string::npos);
 }
 
+struct CommandResult {
+  int exit_code;
+  std::string out, err;
+};
+CommandResult RunAuf(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const int status = std::system((std::string(AUF_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
+}
+
+TEST(ImportCli, PairsStrictAndExport) {
+  TempDir dir;
+  LabRequest(dir);
+  const CommandResult pairs = RunAuf("pairs " + (dir / "survey.csv").string(), dir.path());
+  ASSERT_EQ(pairs.exit_code, 0) << pairs.err;
+  EXPECT_NE(pairs.out.find("d4:94:e8:00:02:00,d4:94:e8:00:02:10,"), std::string::npos) << pairs.out;
+  EXPECT_NE(pairs.out.find("# 3 pairs from 4 radios at 2.4 GHz and 3 at 5 GHz"), std::string::npos) << pairs.out;
+  WriteText(dir / "bad.csv", "t_s,x_m,y_m,bssid,band,rssi_dbm\n1,0,0,d4:94:e8:00:00:00,2.4,-40\n2,0,0,d4:94:e8:00:00:00,2.4,loud\n");
+  const CommandResult strict = RunAuf("import scanlog " + (dir / "bad.csv").string() + " --strict --no-recovery --out " +
+                                          (dir / "bad").string(), dir.path());
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_NE(strict.err.find("bad.csv:3: field 'rssi_dbm'"), std::string::npos) << strict.err;
+  const CommandResult run = RunAuf("-q import scanlog " + (dir / "survey.csv").string() + " --out " + (dir / "run").string(), dir.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const CommandResult exported = RunAuf("export " + (dir / "run").string() + " --format geojson --out " + (dir / "geo").string(), dir.path());
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_NE(exported.out.find("F1_grid_abnormal_recovered.geojson"), std::string::npos) << exported.out;
+  const CommandResult wrong = RunAuf("export " + (dir / "run").string() + " --format kml --out " + (dir / "kml").string(), dir.path());
+  EXPECT_EQ(wrong.exit_code, 2);
+}
+
 // Every dataset of ../shared/data/wifi imports without hand edits and gets a report.
 TEST(Import, EverySharedDatasetImportsAndGetsAReport) {
   AUF_SKIP_WITHOUT_SHARED_DATA(shared);

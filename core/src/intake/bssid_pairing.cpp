@@ -374,8 +374,8 @@ ScanLog SplitIntoRadios(const ScanLog& log) {
 
 std::string FormatPairTable(const ScanLog& log, const PairingResult& pairing) {
   std::ostringstream out;
-  out << "bssid_2g4,bssid_5g,name_2g4,name_5g,ssid,rule,scans_2g4,scans_5g,co_heard,co_visibility,"
-         "correlation,confidence\n";
+  out << "bssid_2g4,bssid_5g,name_2g4,name_5g,ssid_2g4,ssid_5g,rule,scans_2g4,scans_5g,co_heard,"
+         "co_visibility,correlation,confidence\n";
   auto number = [](double v) {
     if (std::isnan(v)) return std::string();
     char text[32];
@@ -389,7 +389,7 @@ std::string FormatPairTable(const ScanLog& log, const PairingResult& pairing) {
     const AccessPoint& b = log.aps[static_cast<std::size_t>(p.ap_5g)];
     out << p.bssid_2g4.ToString() << ',' << p.bssid_5g.ToString() << ','
         << io_detail::CsvField(a.name) << ',' << io_detail::CsvField(b.name) << ','
-        << io_detail::CsvField(a.ssid.empty() ? b.ssid : a.ssid) << ','
+        << io_detail::CsvField(a.ssid) << ',' << io_detail::CsvField(b.ssid) << ','
         << io_detail::CsvField(p.rule) << ',' << p.scans_2g4 << ',' << p.scans_5g << ','
         << p.co_heard_scans << ',' << number(p.co_visibility) << ',' << number(p.correlation) << ','
         << number(p.confidence) << '\n';

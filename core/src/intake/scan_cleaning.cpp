@@ -2,6 +2,7 @@
 
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace auf {
 
@@ -45,12 +46,13 @@ std::vector<bool> LoneLocalRadios(const ApTable& aps) {
 void CleanScanLog(ScanLog* log, const CleaningParams& params, ImportDiagnostics* diagnostics) {
   const bool floors = !log->floor_of_scan.empty();
   if (params.drop_duplicate_timestamps) {
-    std::set<double> seen;
+    std::set<std::tuple<double, double, double>> seen;
     std::vector<Scan> kept;
     std::vector<std::string> kept_floors;
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < log->scans.size(); ++i) {
-      if (!seen.insert(log->scans[i].t_s).second) {
+      const Scan& scan = log->scans[i];
+      if (!seen.emplace(scan.t_s, scan.pose_in_map.position_m.x(), scan.pose_in_map.position_m.y()).second) {
         ++dropped;
         continue;
       }

@@ -143,7 +143,10 @@ std::string FloorName(const std::optional<double>& building, double floor) {
     return v == std::round(v) && std::abs(v) < 1e15 ? std::to_string(static_cast<long long>(v))
                                                     : io_detail::FormatDouble(v);
   };
-  return (building ? "B" + integer(*building) : std::string()) + "F" + integer(floor);
+  // Floor names key metrics and file names: no dots ("F2.5" -> "F2_5").
+  std::string name = (building ? "B" + integer(*building) : std::string()) + "F" + integer(floor);
+  std::replace(name.begin(), name.end(), '.', '_');
+  return name;
 }
 
 // Splits "a:b,c:d,..." into (id, value) text pairs.

@@ -11,8 +11,9 @@
 namespace auf {
 
 struct CleaningParams {
-  /// Scans with the time stamp of an earlier scan are dropped ("duplicate_timestamp.scans"):
-  /// loggers that write a scan twice, or two scans the clock cannot tell apart.
+  /// Scans with the time stamp and position of an earlier scan are dropped
+  /// ("duplicate_timestamp.scans"): loggers that write a scan twice. (Equal time stamps at
+  /// different positions are kept: multi-device datasets such as UJIIndoorLoc have them.)
   bool drop_duplicate_timestamps = true;
   /// A radio's value repeated unchanged in this many consecutive scans while the device moved at
   /// least `stale_min_move_m` is a cached result (Android returns the last scan's entries): all but
