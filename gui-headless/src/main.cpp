@@ -88,7 +88,9 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     sub->add_option("--poses", request.poses, "Trajectory joined to the scans by time (see --pose-format)")->check(CLI::ExistingFile);
     sub->add_option("--pose-format", pose_format, "tum (t x y z qx qy qz qw) or csv (t,x,y,yaw)")->capture_default_str();
-    sub->add_option("--pose-latency", request.pose_latency_s, "Seconds the scan time stamps lag the measurement")->capture_default_str();
+    sub->add_option("--pose-latency", request.pose_latency_s,
+                    "Seconds the scan time stamps lag the measurement: each scan takes the pose that long before "
+                    "(from --poses, or else from the log's own poses)")->capture_default_str();
     sub->add_option("--floor", request.floor, "Floor name when the format has no floors")->capture_default_str();
     sub->add_option("--day", request.day, "Survey day")->capture_default_str();
     sub->add_option("--method", method, "Survey method: without-sojourn, with-sojourn, resurvey, unspecified")->capture_default_str();

@@ -148,6 +148,24 @@ TEST(Import, StrictRejectsAMalformedRowThatLenientSkipsAndCounts) {
   EXPECT_NE(summary["skipped_messages"][0].get<std::string>().find("survey.csv:2: field 'rssi_dbm'"), std::string::npos);
 }
 
+TEST(Import, PoseLatencyRetimesTheLogsOwnPoses) {
+  TempDir dir;
+  ImportRequest request = LabRequest(dir);
+  request.tests.clear();
+  request.recover = false;
+  RunImport(request, dir / "plain");
+  request.pose_latency_s = 2.0;  // one scan period: each scan takes the previous scan's pose
+  RunImport(request, dir / "late");
+  const auto plain = RunFolder(dir / "plain").database->ReadSurveys().at(0).scans;
+  const auto late = RunFolder(dir / "late").database->ReadSurveys().at(0).scans;
+  ASSERT_EQ(late.size() + 1, plain.size());  // the first scan has no pose 2 s before it
+  for (std::size_t i = 0; i < late.size(); ++i) {
+    EXPECT_EQ(late[i].t_s, plain[i + 1].t_s);
+    EXPECT_EQ(late[i].pose_in_map.position_m, plain[i].pose_in_map.position_m) << i;
+  }
+  EXPECT_EQ(RunFolder(dir / "late").metrics.Get("import.excluded.outside_trajectory.scans"), 1.0);
+}
+
 struct CommandResult {
   int exit_code;
   std::string out, err;

@@ -51,7 +51,9 @@ struct ImportRequest {
   std::filesystem::path map;                 ///< ROS map YAML of the floor (required for ros-map).
   std::filesystem::path poses;               ///< A trajectory joined to the scans by time.
   TrajectoryFormat pose_format = TrajectoryFormat::kCsv;
-  double pose_latency_s = 0.0;               ///< Scan time stamps lag the measurement by this.
+  /// Scan time stamps lag the measurement by this: each scan takes the pose at t - latency, from
+  /// `poses`, or without it from the log's own poses (a phone whose WiFi results arrive late).
+  double pose_latency_s = 0.0;
   std::string uji_set = "trn01";             ///< uji-lib: the survey set of each month folder...
   std::string uji_test_set = "tst01";        ///< ...and the test set of each test folder.
   std::string floor = "F1";                  ///< Floor name when the format has no floors.
