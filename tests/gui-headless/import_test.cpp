@@ -9,6 +9,7 @@
 
 #include "auf/core/store/run_store.hpp"
 #include "auf/gui/pipeline.hpp"
+#include "cli_runner.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -16,6 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::ReadText;
+using test::CommandResult;
+using test::RunAuf;
 using test::TempDir;
 using test::WriteText;
 
@@ -166,15 +169,6 @@ TEST(Import, PoseLatencyRetimesTheLogsOwnPoses) {
   EXPECT_EQ(RunFolder(dir / "late").metrics.Get("import.excluded.outside_trajectory.scans"), 1.0);
 }
 
-struct CommandResult {
-  int exit_code;
-  std::string out, err;
-};
-CommandResult RunAuf(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const int status = std::system((std::string(AUF_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string()).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
-}
 
 TEST(ImportCli, PairsStrictAndExport) {
   TempDir dir;

@@ -20,6 +20,7 @@
 #include "auf/gui/pipeline.hpp"
 #include "auf/render/image.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
+#include "cli_runner.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -27,6 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::ReadText;
+using test::CommandResult;
+using test::RunAuf;
 using test::TempDir;
 using test::WriteText;
 
@@ -47,19 +50,6 @@ floors:
     access_points: 5
 )";
 
-struct CommandResult {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-CommandResult RunAuf(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = std::string(AUF_CLI_PATH) + " " + args + " >" + out.string() +
-                              " 2>" + err.string();
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
-}
 
 nlohmann::json NonComputeMetrics(const fs::path& run) {
   nlohmann::json metrics = nlohmann::json::parse(ReadText(run / "metrics.json"));
