@@ -401,6 +401,16 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
     survey.scans = floor.survey.scans;
     writer.database().WriteSurvey(survey);
     if (!floor.map.empty()) MapMetrics(metrics, "floor." + floor.name, floor.map);
+    if (request.recover && !floor.map.empty()) {
+      // As on a simulated floor: inflation, MAORIS regions, the 0.8 m PCA grid of each region.
+      const FloorInitialization initialization = SegmentFloor(writer, metrics, floor.name, floor.map);
+      for (const RegionSurveyPlan& region : PlanFloor(writer, metrics, floor.name, initialization).regions) {
+        for (const Point2d& g : region.grid_points_m) {
+          floor.plan_grid_m.push_back(g);
+          floor.plan_region_of_grid.push_back(region.region_id);
+        }
+      }
+    }
     if (request.recover) {
       hooks.Report("recovery " + floor.name, (static_cast<double>(f) + 0.5) / static_cast<double>(imported.floors.size()));
       RecoverImportedFloor(writer, std::move(floor), stage, rng.Fork("floor" + std::to_string(f)));

@@ -29,6 +29,11 @@ struct ImportedFloor {
   /// reference points in no particular order.
   bool tests_are_walks = false;
   OccupancyGrid map;           ///< May be empty; its walls then constrain the filter.
+  /// With a map: the survey plan's grid points and their regions (the MAORIS segmentation and
+  /// the 0.8 m PCA grid, as on a simulated floor); each survey location then takes the region of
+  /// its nearest grid point. Empty: tiles and a grid near the locations (RealDataStageParams).
+  std::vector<Point2d> plan_grid_m;
+  std::vector<int> plan_region_of_grid;
 };
 
 struct RealDataStageParams {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "auf/core/io/map_io.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/gui/pipeline.hpp"
 #include "cli_runner.hpp"
@@ -85,6 +86,27 @@ TEST(Import, ScanLogRecoversMapsLocalizesAndReports) {
   EXPECT_NE(html.find("id=\"fig-table-import\""), std::string::npos);
   EXPECT_NE(html.find("fig-cdf-lost-recovery"), std::string::npos);
   EXPECT_NE(ReadText(dir / "run" / "floors" / "pairs.csv").find("d4:94:e8:00:01:00,d4:94:e8:00:01:10"), std::string::npos);
+}
+
+TEST(Import, WithAMapTheFloorIsSegmentedAndPlannedAsASimulatedOne) {
+  TempDir dir;
+  ImportRequest request = LabRequest(dir);
+  // A 26 x 14 m room with walls, 0.1 m cells, around the lab's walk.
+  OccupancyGrid map(260, 140, 0.1, Pose2d{Point2d(-1, -1), 0.0}, OccupancyGrid::kFree);
+  for (int c = 0; c < 260; ++c) map.at({c, 0}) = map.at({c, 139}) = OccupancyGrid::kOccupied;
+  for (int r = 0; r < 140; ++r) map.at({0, r}) = map.at({259, r}) = OccupancyGrid::kOccupied;
+  WriteRosMap(map, dir / "lab.yaml");
+  request.map = dir / "lab.yaml";
+  RunImport(request, dir / "run");
+  const RunFolder run(dir / "run");
+  ASSERT_TRUE(run.metrics.Get("segmentation.lab.regions").has_value());
+  EXPECT_EQ(run.metrics.Get("recovery.lab.regions"), run.metrics.Get("segmentation.lab.regions"));
+  // The plan's 0.8 m grid over the room's reachable part, about 25 x 13 m: 510 points.
+  EXPECT_GT(run.metrics.Get("gpmap.lab.grid_points").value_or(0), 450.0);
+  EXPECT_LT(run.metrics.Get("gpmap.lab.grid_points").value_or(1e9), 600.0);
+  EXPECT_LT(run.metrics.Get("localization.lab.abnormal_recovered.bayes_pf.mean_m").value_or(std::nan("")), 4.0);
+  EXPECT_TRUE(fs::exists(dir / "run" / "floors" / "lab_plan.json"));
+  EXPECT_NE(ReadText(dir / "run" / "report.html").find("<figure id=\"fig-regions-final\""), std::string::npos);
 }
 
 TEST(Import, ExportReimportsWithIdenticalValues) {
