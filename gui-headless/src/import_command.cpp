@@ -1,6 +1,7 @@
 #include "import_command.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 

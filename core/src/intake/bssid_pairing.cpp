@@ -127,8 +127,7 @@ std::uint32_t Family(const Bssid& b) {
 // An SSID without a band suffix ("cafe_5G", "cafe-2.4" -> "cafe"), lower case: vendors name the
 // two radios' networks so.
 std::string SsidStem(const std::string& ssid) {
-  std::string s = ssid;
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::string s = io_detail::AsciiLower(ssid);
   for (const char* suffix : {"2.4ghz", "2.4g", "2.4", "2g", "5ghz", "5g", "5"}) {
     const std::string_view tail(suffix);
     if (s.size() > tail.size() + 1 && s.compare(s.size() - tail.size(), tail.size(), tail) == 0) {
@@ -159,9 +158,7 @@ std::vector<PairTableEntry> ParsePairTableCsv(std::string text, const std::strin
   const auto header = io_detail::SplitCsvLine(line, label, cursor.line_number());
   auto find = [&](std::initializer_list<const char*> names) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < header.size(); ++i) {
-      std::string lower = header[i];
-      std::transform(lower.begin(), lower.end(), lower.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      const std::string lower = io_detail::AsciiLower(header[i]);
       for (const char* name : names) {
         if (lower == name) return i;
       }

@@ -20,12 +20,6 @@ using io_detail::SplitCsvLine;
 
 namespace {
 
-std::string Lower(std::string_view text) {
-  std::string lower(text);
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return lower;
-}
 
 // Radios of one log, found by BSSID in O(1) (ApTable::Find is a scan of the table).
 class RadioIndex {
@@ -120,9 +114,9 @@ std::optional<Band> BandFromChannel(long long channel) {
 std::optional<std::size_t> ColumnOf(const std::vector<std::string>& header,
                                     std::initializer_list<const char*> names) {
   for (std::size_t i = 0; i < header.size(); ++i) {
-    const std::string lower = Lower(header[i]);
+    const std::string lower = io_detail::AsciiLower(header[i]);
     for (const char* name : names) {
-      if (lower == Lower(name)) return i;
+      if (lower == io_detail::AsciiLower(name)) return i;
     }
   }
   return std::nullopt;
@@ -252,7 +246,7 @@ ScanLog ParseWigleCsv(std::string text, const std::string& label, std::optional<
                          "has " + std::to_string(f.size()) + " columns, the header has " +
                              std::to_string(header.size()));
       }
-      if (type_col && Lower(f[*type_col]) != "wifi") {
+      if (type_col && io_detail::AsciiLower(f[*type_col]) != "wifi") {
         policy.Exclude("wigle_not_wifi.rows");
         return;
       }
@@ -313,7 +307,7 @@ WideRssiLayout DetectWideRssiLayout(const std::vector<std::string>& header,
   auto all_match = [&](auto&& predicate) {
     std::vector<std::size_t> columns;
     for (std::size_t i = 0; i < header.size(); ++i) {
-      if (predicate(Lower(header[i]))) columns.push_back(i);
+      if (predicate(io_detail::AsciiLower(header[i]))) columns.push_back(i);
     }
     return columns;
   };

@@ -1,5 +1,6 @@
 #include "io/text_table.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,12 @@ std::string ReadFileText(const std::filesystem::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw IoError(path.string() + ": read error");
   return buffer.str();
+}
+
+std::string AsciiLower(std::string_view text) {
+  std::string lower(text);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower;
 }
 
 std::vector<std::string> SplitCsvLine(std::string_view line, const std::string& file,

@@ -51,6 +51,9 @@ long long ParseInteger(const FieldContext& at, std::string_view field, std::stri
 /// An RSSI in dBm within [kMinRssiDbm, kMaxRssiDbm].
 double ParseRssiDbm(const FieldContext& at, std::string_view field, std::string_view text);
 
+/// ASCII lower case (header names, SSIDs).
+std::string AsciiLower(std::string_view text);
+
 /// Quotes a CSV field if it contains a separator, a quote or a line break.
 std::string CsvField(std::string_view text);
 /// Shortest text that reads back to the same double ("%.17g" trimmed via to_chars).
