@@ -94,6 +94,9 @@ int main(int argc, char** argv) {
     sub->add_option("--floor", request.floor, "Floor name when the format has no floors")->capture_default_str();
     sub->add_option("--day", request.day, "Survey day")->capture_default_str();
     sub->add_option("--method", method, "Survey method: without-sojourn, with-sojourn, resurvey, unspecified")->capture_default_str();
+    sub->add_option("--walk-speed", request.walk_speed_mps,
+                    "Particle filter walking speed for the test walks, m/s (default: a pedestrian, 1.2)")
+        ->check(CLI::NonNegativeNumber);
     sub->add_flag("--strict", request.strict, "Reject a file on its first malformed row (default: skip and count it)");
     sub->add_flag("--no-recovery", no_recovery, "Store the surveys only: no recovery, maps or localization");
     sub->add_flag("!--keep-local-macs", request.cleaning.exclude_locally_administered,

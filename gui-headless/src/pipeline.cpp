@@ -360,7 +360,8 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
                                  {"method", std::string(SurveyMethodName(request.method))},
                                  {"strict", request.strict},
                                  {"recover", request.recover},
-                                 {"pose_latency_s", request.pose_latency_s}};
+                                 {"pose_latency_s", request.pose_latency_s},
+                                 {"walk_speed_mps", request.walk_speed_mps}};
   for (const auto* list : {&request.scans, &request.tests}) {
     for (const fs::path& input : *list) {
       if (fs::is_regular_file(input)) writer.RecordInputFile(input);
@@ -390,7 +391,11 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
     metrics.Set(prefix + ".aps", static_cast<double>(floor.survey.aps.size()));
     metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
     metrics.Set(prefix + ".duration_min", duration_s / 60.0);
-    const RealDataStageParams stage;
+    RealDataStageParams stage;
+    if (request.walk_speed_mps > 0) {
+      stage.particle_filter.speed_mps = request.walk_speed_mps;
+      stage.particle_filter.speed_sigma_mps = request.walk_speed_mps;
+    }
     if (request.recover) PruneRareRadios(&floor, stage.min_radio_scans, &imported.diagnostics);
     StoreFloor(writer, floor.name, floor.map, floor.survey.aps);
     Survey survey;

@@ -204,8 +204,17 @@ TEST(ImportCli, PairsStrictAndExport) {
                                           (dir / "bad").string(), dir.path());
   EXPECT_EQ(strict.exit_code, 2);
   EXPECT_NE(strict.err.find("bad.csv:3: field 'rssi_dbm'"), std::string::npos) << strict.err;
-  const CommandResult run = RunAuf("-q import scanlog " + (dir / "survey.csv").string() + " --out " + (dir / "run").string(), dir.path());
+  const CommandResult run = RunAuf("-q import scanlog " + (dir / "survey.csv").string() + " --test " + (dir / "test.csv").string() +
+                                       " --walk-speed 0.5 --out " + (dir / "run").string(), dir.path());
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(RunFolder(dir / "run").manifest["import"]["walk_speed_mps"], 0.5);
+  ImportRequest pedestrian = LabRequest(dir);
+  RunImport(pedestrian, dir / "pedestrian");
+  EXPECT_NE(RunFolder(dir / "run").metrics.Get("localization.F1.raw.bayes_pf.mean_m"),
+            RunFolder(dir / "pedestrian").metrics.Get("localization.lab.raw.bayes_pf.mean_m"))
+      << "the walking speed reaches the filter";
+  EXPECT_EQ(RunFolder(dir / "run").metrics.Get("localization.F1.raw.bayes.mean_m"),
+            RunFolder(dir / "pedestrian").metrics.Get("localization.lab.raw.bayes.mean_m"));
   const CommandResult exported = RunAuf("export " + (dir / "run").string() + " --format geojson --out " + (dir / "geo").string(), dir.path());
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   EXPECT_NE(exported.out.find("F1_grid_abnormal_recovered.geojson"), std::string::npos) << exported.out;

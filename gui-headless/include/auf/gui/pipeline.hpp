@@ -61,6 +61,9 @@ struct ImportRequest {
   SurveyMethod method = SurveyMethod::kUnspecified;
   bool strict = false;                       ///< Reject a file on its first malformed row.
   bool recover = true;                       ///< Recovery, GP maps and localization after import.
+  /// The particle filter's walking speed for the test walks (spread: the same, from standing to
+  /// twice it); 0 keeps the pedestrian default (1.2 +- 0.4 m/s). A robot's walk: about 0.45.
+  double walk_speed_mps = 0.0;
   CleaningParams cleaning;
   PairingParams pairing;
 };
