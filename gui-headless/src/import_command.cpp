@@ -150,14 +150,13 @@ ImportedLogs ReadImport(const ImportRequest& request) {
   for (auto& [label, log] : tests) CleanScanLog(&log, cleaning, &out.diagnostics);
   const std::vector<PairTableEntry> table = request.pairs.empty() ? std::vector<PairTableEntry>() : ReadPairTableCsv(request.pairs);
   out.pairing = FindBssidPairs(survey, table, request.pairing);
-  out.paired_survey = ApplyBssidPairs(survey, out.pairing);
+  const ScanLog paired = ApplyBssidPairs(survey, out.pairing);
   out.radios = std::move(survey);
   const ImportPolicy counting{false, &out.diagnostics};
-  for (auto& [label, log] : tests) RemapToApTable(&log, out.paired_survey.aps, counting);
+  for (auto& [label, log] : tests) RemapToApTable(&log, paired.aps, counting);
 
   // Split by floor, in order of first appearance.
   std::map<std::string, std::size_t> floor_index;
-  const ScanLog& paired = out.paired_survey;
   for (std::size_t i = 0; i < paired.scans.size(); ++i) {
     const std::string name = FloorOf(paired, i, request.floor);
     auto [it, added] = floor_index.emplace(name, out.floors.size());
@@ -214,7 +213,6 @@ ImportedLogs ReadImport(const ImportRequest& request) {
                  {"rows_read", out.diagnostics.rows_read},
                  {"rows_skipped", out.diagnostics.rows_skipped},
                  {"skipped_messages", out.diagnostics.skipped_messages},
-                 {"excluded", out.diagnostics.excluded},
                  {"radios", out.radios.aps.size()},
                  {"aps", paired.aps.size()},
                  {"dual_band_aps", dual},

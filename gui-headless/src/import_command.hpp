@@ -14,8 +14,7 @@ struct ImportedLogs {
   ImportDiagnostics diagnostics;
   PairingResult pairing;          ///< On the merged survey log (before the split by floor).
   ScanLog radios;                 ///< The merged, cleaned survey before pairing (the pairs' indices).
-  ScanLog paired_survey;          ///< The same after pairing.
-  nlohmann::json summary;         ///< studies/import.json
+  nlohmann::json summary;         ///< studies/import.json (RunImport adds the exclusions, pruning included)
 };
 
 /// Reads every input of the request, cleans and pairs, splits by floor. \throws auf::Error.

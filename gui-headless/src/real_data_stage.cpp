@@ -96,7 +96,6 @@ void RecoverImportedFloor(RunWriter& writer, ImportedFloor floor, const RealData
             " m, more than " + std::to_string(params.max_extent_m) +
             " m: a position is far off (another unit, a geographic or projected frame?)");
   }
-  Tiles tiles(low, params.region_size_m);
   std::size_t regions = 0;
   if (!floor.plan_grid_m.empty()) {
     // The plan of the segmented map: its grid and regions; a location joins its nearest point's.
@@ -111,6 +110,7 @@ void RecoverImportedFloor(RunWriter& writer, ImportedFloor floor, const RealData
     }
     regions = std::set<int>(input.region_of_grid.begin(), input.region_of_grid.end()).size();
   } else {
+    Tiles tiles(low, params.region_size_m);
     for (const Point2d& p : locations) input.region_of_location.push_back(tiles.Of(p));
     // Grid: a lattice over the surveyed area, points near a survey location (and free on a map),
     // each in the region of its nearest location.

@@ -370,12 +370,7 @@ ScanLog ParseWideRssiCsv(std::string text, const std::string& label, const Impor
     ++row;
     policy.Row([&] {
       const FieldContext at{label, cursor.line_number()};
-      const std::vector<std::string> f = SplitCsvLine(line, label, at.line);
-      if (f.size() != header.size()) {
-        throw InputError(label, at.line, "",
-                         "has " + std::to_string(f.size()) + " columns, the header has " +
-                             std::to_string(header.size()));
-      }
+      const std::vector<std::string> f = io_detail::SplitCsvRow(line, at, header.size());
       Scan scan;
       scan.t_s = layout.time_column ? io_detail::ParseFiniteDouble(at, header[*layout.time_column],
                                                                    f[*layout.time_column])

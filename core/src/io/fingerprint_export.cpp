@@ -36,12 +36,7 @@ CsvRows ReadRows(std::string text, const std::string& label,
   }
   CsvRows out;
   while (cursor.NextContent(&line)) {
-    auto fields = io_detail::SplitCsvLine(line, label, cursor.line_number());
-    if (fields.size() != header.size()) {
-      throw InputError(label, cursor.line_number(), "",
-                       "has " + std::to_string(fields.size()) + " columns, expected " +
-                           std::to_string(header.size()));
-    }
+    auto fields = io_detail::SplitCsvRow(line, {label, cursor.line_number()}, header.size(), "expected");
     out.rows.emplace_back(cursor.line_number(), std::move(fields));
   }
   return out;

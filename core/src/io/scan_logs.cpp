@@ -108,12 +108,7 @@ ScanLog ParseScanLogCsv(std::string text, const std::string& label,
   while (cursor.NextContent(&line)) {
     options.policy.Row([&] {
       const FieldContext at{label, cursor.line_number()};
-      const std::vector<std::string> fields = SplitCsvLine(line, label, at.line);
-      if (fields.size() != header.size()) {
-        throw InputError(label, at.line, "",
-                         "has " + std::to_string(fields.size()) + " columns, the header has " +
-                             std::to_string(header.size()));
-      }
+      const std::vector<std::string> fields = io_detail::SplitCsvRow(line, at, header.size());
       const double t_s = io_detail::ParseFiniteDouble(at, "t_s", fields[column["t_s"]]);
       const double x_m = io_detail::ParseFiniteDouble(at, "x_m", fields[column["x_m"]]);
       const double y_m = io_detail::ParseFiniteDouble(at, "y_m", fields[column["y_m"]]);
@@ -346,11 +341,7 @@ ApTable ParseApTableCsv(std::string text, const std::string& label) {
   ApTable table;
   while (cursor.NextContent(&line)) {
     const FieldContext at{label, cursor.line_number()};
-    const auto fields = SplitCsvLine(line, label, at.line);
-    if (fields.size() != expected.size()) {
-      throw InputError(label, at.line, "",
-                       "has " + std::to_string(fields.size()) + " columns, expected 6");
-    }
+    const auto fields = io_detail::SplitCsvRow(line, at, expected.size(), "expected");
     AccessPoint ap;
     ap.name = fields[0];
     if (ap.name.empty()) throw InputError(label, at.line, "name", "must not be empty");

@@ -75,6 +75,17 @@ std::vector<std::string> SplitCsvLine(std::string_view line, const std::string& 
   return fields;
 }
 
+std::vector<std::string> SplitCsvRow(std::string_view line, const FieldContext& at, std::size_t columns,
+                                     std::string_view kind) {
+  std::vector<std::string> fields = SplitCsvLine(line, at.file, at.line);
+  if (fields.size() != columns) {
+    throw InputError(at.file, at.line, "",
+                     "has " + std::to_string(fields.size()) + " columns, " + std::string(kind) + " " +
+                         std::to_string(columns));
+  }
+  return fields;
+}
+
 LineCursor::LineCursor(std::string text, std::string label)
     : text_(std::move(text)), label_(std::move(label)) {
   if (text_.size() >= 3 && text_.compare(0, 3, "\xEF\xBB\xBF") == 0) position_ = 3;

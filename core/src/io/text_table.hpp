@@ -46,6 +46,10 @@ struct FieldContext {
   const std::string& file;
   std::size_t line;
 };
+/// One CSV row split and checked to have `columns` fields: InputError "has N columns, KIND M"
+/// otherwise (KIND: "the header has" for a header's width, "expected" for a format's).
+std::vector<std::string> SplitCsvRow(std::string_view line, const FieldContext& at, std::size_t columns,
+                                     std::string_view kind = "the header has");
 double ParseFiniteDouble(const FieldContext& at, std::string_view field, std::string_view text);
 long long ParseInteger(const FieldContext& at, std::string_view field, std::string_view text);
 /// An RSSI in dBm within [kMinRssiDbm, kMaxRssiDbm].
