@@ -15,6 +15,7 @@ auf_set_warnings(auf_core_types)
 
 # auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
 add_library(auf_core
+  src/gp/allocator.cpp
   src/gp/gaussian_process.cpp
   src/gp/lapack.cpp
   src/localization/fingerprint_localizer.cpp

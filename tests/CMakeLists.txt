@@ -43,6 +43,8 @@ target_link_libraries(auf_bench_segmentation PRIVATE auf_core auf_robot benchmar
 target_compile_definitions(auf_bench_segmentation PRIVATE AUF_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
 add_executable(auf_bench_localization bench/localization_bench.cpp)
 target_link_libraries(auf_bench_localization PRIVATE auf_core benchmark::benchmark)
+add_executable(auf_bench_recovery bench/recovery_bench.cpp)
+target_link_libraries(auf_bench_recovery PRIVATE auf_core benchmark::benchmark)
 
 # Parser fuzz targets (tests/fuzz/README.md). Here as corpus-replay programs under ctest, so every
 # build checks the corpus; with -DAUF_FUZZ=ON and clang, as libFuzzer targets (tests/fuzz/CMakeLists.txt).

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "auf/core/gp/allocator.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/logging.hpp"
 #include "auf/core/version.hpp"
@@ -37,6 +38,7 @@ void PrintFinished(const std::filesystem::path& run) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  auf::gp::KeepLargeBuffersOnHeap();
   CLI::App app{"auf: autonomous WiFi fingerprinting workbench (AuF, Dai, He and Zhang)", "auf"};
   app.set_version_flag("--version", std::string("auf ") + auf::kVersion + " (" + auf::kGitDescribe + ")");
   app.require_subcommand(1);
@@ -251,10 +253,10 @@ int main(int argc, char** argv) {
                            "Extra ML-II starts per GP fit beyond the data-driven one")
       ->capture_default_str();
   recover_peer->add_option("--fit-points", recover_request.params.abnormal.fit.max_fit_points,
-                           "ML-II on at most this many readings per task (0 = all)")
+                           "ML-II on likelihood blocks of at most this many readings per task (0 = one exact block)")
       ->capture_default_str();
   recover_peer->add_option("--map-fit-points", recover_request.params.map_max_fit_points,
-                           "Map ML-II on at most this many cells per task (0 = all)")
+                           "Map ML-II on likelihood blocks of at most this many cells per task (0 = one exact block)")
       ->capture_default_str();
   recover_peer->add_flag("--fixed-svr", recover_fixed_svr, "SVR with the peer's C = 10, gamma = 0.05, epsilon = 0.5 (no CV)");
   recover_peer->add_flag("--no-prev", recover_no_prev, "Ignore prev_scans.csv (abnormal cells take the GP prediction)");

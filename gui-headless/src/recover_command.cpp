@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <sys/resource.h>
+
 #include "auf/core/error.hpp"
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/io/peer_csv.hpp"
@@ -92,6 +94,13 @@ nlohmann::json Quality(const PeerScans& scans, const recovery::SignalRecoveryRes
           {"d_map", map}};
 }
 
+// The process's peak resident set so far (getrusage: kilobytes on Linux).
+double PeakResidentMegabytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
 }  // namespace
 
 PeerRecoverResult RunPeerRecover(const PeerRecoverRequest& request) {
@@ -128,6 +137,7 @@ PeerRecoverResult RunPeerRecover(const PeerRecoverRequest& request) {
                    {"d_gp_map", t.map_s},
                    {"a_to_d", t.recovery_s() + t.map_s}}},
                  {"threads", request.params.threads},
+                 {"peak_rss_mb", PeakResidentMegabytes()},
                  {"counts",
                   {{"scans", scans.database.location_count()},
                    {"aps", scans.database.ap_count()},

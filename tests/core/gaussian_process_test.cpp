@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <limits>
 
@@ -42,21 +44,79 @@ Sample DrawFromGp(int n, double size_m, const Hyperparameters& truth, double mea
 }
 
 TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
-  Rng rng(1);
-  const Sample s = DrawFromGp(40, 10, Hyperparameters{6, 2.5, 1.5}, 0, rng);
-  for (const Eigen::Vector3d& theta : {Eigen::Vector3d(std::log(6), std::log(2.5), std::log(1.5)),
-                                      Eigen::Vector3d(std::log(2), std::log(8), std::log(4)),
-                                      Eigen::Vector3d(std::log(15), std::log(0.7), std::log(0.5))}) {
-    Eigen::Vector3d gradient;
-    LogMarginalLikelihood(s.x, s.y, theta, &gradient);
-    for (int k = 0; k < 3; ++k) {
-      const double h = 1e-5;
-      Eigen::Vector3d up = theta, down = theta;
-      up(k) += h;
-      down(k) -= h;
-      const double numeric = (LogMarginalLikelihood(s.x, s.y, up, nullptr) - LogMarginalLikelihood(s.x, s.y, down, nullptr)) / (2 * h);
-      EXPECT_NEAR(gradient(k), numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << "parameter " << k;
+  // 40 readings: the triangular inverse in one piece; 150: split in halves twice.
+  for (const int n : {40, 150}) {
+    Rng rng(1);
+    const Sample s = DrawFromGp(n, 10, Hyperparameters{6, 2.5, 1.5}, 0, rng);
+    for (const Eigen::Vector3d& theta : {Eigen::Vector3d(std::log(6), std::log(2.5), std::log(1.5)),
+                                        Eigen::Vector3d(std::log(2), std::log(8), std::log(4)),
+                                        Eigen::Vector3d(std::log(15), std::log(0.7), std::log(0.5))}) {
+      Eigen::Vector3d gradient;
+      LogMarginalLikelihood(s.x, s.y, theta, &gradient);
+      for (int k = 0; k < 3; ++k) {
+        const double h = 1e-5;
+        Eigen::Vector3d up = theta, down = theta;
+        up(k) += h;
+        down(k) -= h;
+        const double numeric =
+            (LogMarginalLikelihood(s.x, s.y, up, nullptr) - LogMarginalLikelihood(s.x, s.y, down, nullptr)) / (2 * h);
+        EXPECT_NEAR(gradient(k), numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << n << " readings, parameter " << k;
+      }
     }
+  }
+}
+
+// The likelihood of the readings dealt into interleaved blocks: the blocks' sum, and with one
+// block the exact fit.
+TEST(GaussianProcess, CompositeLikelihoodRecoversTheHyperparameters) {
+  Rng rng(8);
+  const Hyperparameters truth{6.0, 3.0, 2.0};
+  const Sample s = DrawFromGp(600, 30, truth, -60, rng);
+  FitParams composite;
+  composite.max_fit_points = 100;
+  const HyperparameterFit fit = FitHyperparameters(s.x, s.y, composite);
+  EXPECT_NEAR(fit.hyperparameters.length_scale_m, truth.length_scale_m, 0.25 * truth.length_scale_m);
+  EXPECT_NEAR(fit.hyperparameters.noise_sigma_db, truth.noise_sigma_db, 0.2 * truth.noise_sigma_db);
+  EXPECT_NEAR(fit.hyperparameters.signal_sigma_db, truth.signal_sigma_db, 0.4 * truth.signal_sigma_db);
+  // The summed likelihood at the optimum is the blocks' own: six blocks of 100.
+  Eigen::Vector3d theta(std::log(fit.hyperparameters.signal_sigma_db), std::log(fit.hyperparameters.length_scale_m),
+                        std::log(fit.hyperparameters.noise_sigma_db));
+  double sum = 0;
+  for (std::size_t b = 0; b < 6; ++b) {
+    std::vector<Point2d> x;
+    std::vector<double> r;
+    for (std::size_t i = b; i < s.x.size(); i += 6) {
+      x.push_back(s.x[i]);
+      r.push_back(s.y(static_cast<Eigen::Index>(i)) - s.y.mean());
+    }
+    sum += LogMarginalLikelihood(x, Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())), theta,
+                                 nullptr);
+  }
+  EXPECT_NEAR(fit.summary.log_marginal_likelihood, sum, 1e-6 * std::abs(sum));
+  // Blocks at least as large as the data: the exact fit, bit for bit.
+  FitParams exact, one_block;
+  one_block.max_fit_points = 600;
+  const Sample small = DrawFromGp(120, 15, truth, -60, rng);
+  EXPECT_EQ(FitHyperparameters(small.x, small.y, one_block).hyperparameters.noise_sigma_db,
+            FitHyperparameters(small.x, small.y, exact).hyperparameters.noise_sigma_db);
+}
+
+// Grid points take the separable kernel (one exp per distinct coordinate); single points the
+// direct one. Both give the same posterior.
+TEST(GaussianProcess, GridPredictionsAgreeWithSinglePoints) {
+  Rng rng(9);
+  const Sample s = DrawFromGp(150, 12, Hyperparameters{6.0, 2.5, 1.5}, -60, rng);
+  const GaussianProcess gp = GaussianProcess::WithHyperparameters(s.x, s.y, Hyperparameters{6.0, 2.5, 1.5}, FitParams{});
+  std::vector<Point2d> grid;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 8; ++j) grid.emplace_back(0.4 + 0.8 * i, 0.4 + 1.6 * j);
+  }
+  Eigen::VectorXd mean, variance;
+  gp.Predict(grid, mean, variance);
+  for (std::size_t k = 0; k < grid.size(); k += 7) {
+    const Prediction one = gp.Predict(grid[k]);
+    EXPECT_NEAR(mean(static_cast<Eigen::Index>(k)), one.mean_db, 1e-9);
+    EXPECT_NEAR(variance(static_cast<Eigen::Index>(k)), one.variance_db2, 1e-9);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -52,17 +53,18 @@ Eigen::MatrixXd SquaredDistances(const std::vector<Point2d>& x) {
   return d2;
 }
 
-// Factorises K + jitter I, raising the jitter from 1e-10 of the mean diagonal by tens until it
-// succeeds (at most 1e-4 of it). Returns the jitter, or a negative value when it failed.
-double FactoriseWithJitter(Eigen::MatrixXd K, Eigen::LLT<Eigen::MatrixXd>& llt) {
-  llt.compute(K);
-  if (llt.info() == Eigen::Success) return 0.0;
-  const double scale = K.diagonal().mean();
+// Factorises K + jitter I in place (its lower triangle becomes L, its upper keeps K), raising the
+// jitter from 1e-10 of the mean diagonal by tens until it succeeds (at most 1e-4 of it). Returns
+// the jitter, or a negative value when it failed.
+double FactoriseWithJitter(Eigen::MatrixXd& K) {
+  const Eigen::VectorXd diagonal = K.diagonal();
+  if (detail::CholeskyInPlace(K)) return 0.0;
+  const double scale = diagonal.mean();
   for (double jitter = 1e-10 * scale; jitter <= 1e-4 * scale * 1.0001; jitter *= 10) {
-    Eigen::MatrixXd Kj = K;
-    Kj.diagonal().array() += jitter;
-    llt.compute(Kj);
-    if (llt.info() == Eigen::Success) return jitter;
+    // dpotrf reads and writes the lower triangle only: K comes back from the upper one.
+    K.triangularView<Eigen::StrictlyLower>() = K.transpose();
+    K.diagonal() = diagonal.array() + jitter;
+    if (detail::CholeskyInPlace(K)) return jitter;
   }
   return -1.0;
 }
@@ -90,60 +92,77 @@ void CheckInputs(const std::vector<Point2d>& x, const Eigen::VectorXd& y) {
 class LikelihoodWorkspace {
  public:
   LikelihoodWorkspace(const std::vector<Point2d>& x, const Eigen::VectorXd& r)
-      : r_(r), d2_(SquaredDistances(x)), kf_(d2_.rows(), d2_.cols()), k_(d2_.rows(), d2_.cols()) {}
+      : r_(r), d2_(SquaredDistances(x)), a_(d2_.rows(), d2_.cols()), k_(d2_.rows(), d2_.cols()) {}
 
+  // Lower triangles only throughout: the kernel's exp, dpotrf and the inverse are symmetric.
   double Evaluate(const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
     const auto n = r_.size();
     const double sf2 = std::exp(2 * log_hyper(0)), l2 = std::exp(2 * log_hyper(1)), sn2 = std::exp(2 * log_hyper(2));
-    kf_ = sf2 * (-0.5 / l2 * d2_.array()).exp().matrix();
-    k_ = kf_;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto d2 = d2_.col(j).tail(n - j).array();
+      k_.col(j).tail(n - j) = (sf2 * (-0.5 / l2 * d2).exp()).matrix();  // Kf
+      a_.col(j).tail(n - j) = (k_.col(j).tail(n - j).array() * d2 / l2).matrix();  // A = Kf o D2 / l^2
+    }
     k_.diagonal().array() += sn2;
     if (!detail::CholeskyInPlace(k_)) return -std::numeric_limits<double>::infinity();
     alpha_ = r_;
     k_.triangularView<Eigen::Lower>().solveInPlace(alpha_);
     k_.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_);
     const double log_det = 2 * k_.diagonal().array().log().sum();
-    const double lml = -0.5 * r_.dot(alpha_) - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
+    const double r_alpha = r_.dot(alpha_);
+    const double lml = -0.5 * r_alpha - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
     if (gradient) {
-      // d lml / d theta_j = 1/2 tr((alpha alpha^T - K^-1) dK/dtheta_j)   (R&W eq. 5.9), with
-      // dK/dlog sigma_f = 2 Kf, dK/dlog l = Kf o D2 / l^2, dK/dlog sigma_n = 2 sigma_n^2 I.
-      detail::InverseFromCholesky(k_);
-      const Eigen::MatrixXd& inverse_ = k_;
-      const double akfa = alpha_.dot(kf_ * alpha_);
-      (*gradient)(0) = akfa - (inverse_.array() * kf_.array()).sum();
-      kf_.array() *= d2_.array() / l2;  // now Kf o D2 / l^2
-      (*gradient)(1) = 0.5 * (alpha_.dot(kf_ * alpha_) - (inverse_.array() * kf_.array()).sum());
-      (*gradient)(2) = sn2 * (alpha_.squaredNorm() - inverse_.trace());
+      // d lml / d theta_j = 1/2 tr((alpha alpha^T - P) dK/dtheta_j)   (R&W eq. 5.9), P = K^-1, with
+      // dK/dlog sigma_f = 2 Kf, dK/dlog l = A, dK/dlog sigma_n = 2 sigma_n^2 I. As Kf = K - sigma_n^2 I
+      // and K alpha = r, the first needs only tr P: alpha^T Kf alpha = r^T alpha - sigma_n^2 |alpha|^2
+      // and tr(P Kf) = n - sigma_n^2 tr P.
+      detail::InverseLowerFromCholesky(k_);
+      const double trace = k_.diagonal().sum(), alpha2 = alpha_.squaredNorm();
+      (*gradient)(0) = r_alpha - sn2 * alpha2 - static_cast<double>(n) + sn2 * trace;
+      // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product.
+      double pa = 0;
+      for (Eigen::Index j = 0; j + 1 < n; ++j) pa += k_.col(j).tail(n - j - 1).dot(a_.col(j).tail(n - j - 1));
+      const double aaa = alpha_.dot(a_.selfadjointView<Eigen::Lower>() * alpha_);
+      (*gradient)(1) = 0.5 * (aaa - 2 * pa);
+      (*gradient)(2) = sn2 * (alpha2 - trace);
     }
     return lml;
   }
 
  private:
   const Eigen::VectorXd& r_;
-  Eigen::MatrixXd d2_, kf_, k_;  // k_: K, then its factor, then its inverse
+  Eigen::MatrixXd d2_, a_, k_;  // k_: Kf, then K, its factor, then its inverse
   Eigen::VectorXd alpha_;
 };
 
-// The L-BFGS-B objective: minus the log marginal likelihood over log hyperparameters.
+// The L-BFGS-B objective: minus the log marginal likelihood over log hyperparameters, summed
+// over the blocks' likelihoods (one block: the exact likelihood).
 class Objective {
  public:
-  Objective(const std::vector<Point2d>& x, const Eigen::VectorXd& r) : workspace_(x, r) {}
+  Objective(const std::vector<std::vector<Point2d>>& x, const std::vector<Eigen::VectorXd>& r) {
+    for (std::size_t b = 0; b < x.size(); ++b) blocks_.emplace_back(x[b], r[b]);
+  }
   double operator()(const Eigen::VectorXd& theta, Eigen::VectorXd& gradient) {
     ++evaluations;
-    Eigen::Vector3d g;
-    const double lml = workspace_.Evaluate(theta.head<3>(), &g);
-    if (!std::isfinite(lml)) {
-      // Unfactorisable corner: a steep wall pushing back towards more noise.
-      gradient = Eigen::Vector3d(0, 0, -1e3);
-      return 1e30;
+    double lml = 0;
+    Eigen::Vector3d total = Eigen::Vector3d::Zero();
+    for (LikelihoodWorkspace& block : blocks_) {
+      Eigen::Vector3d g;
+      lml += block.Evaluate(theta.head<3>(), &g);
+      if (!std::isfinite(lml)) {
+        // Unfactorisable corner: a steep wall pushing back towards more noise.
+        gradient = Eigen::Vector3d(0, 0, -1e3);
+        return 1e30;
+      }
+      total += g;
     }
-    gradient = -g;
+    gradient = -total;
     return -lml;
   }
   int evaluations = 0;
 
  private:
-  LikelihoodWorkspace workspace_;
+  std::deque<LikelihoodWorkspace> blocks_;  // a deque: the workspaces hold references to their data
 };
 
 }  // namespace
@@ -175,15 +194,18 @@ GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, E
 }
 
 void GaussianProcess::Factorise() {
-  const double jitter = FactoriseWithJitter(KernelMatrix(x_, hyper_), llt_);
+  factor_ = KernelMatrix(x_, hyper_);
+  const double jitter = FactoriseWithJitter(factor_);
   if (jitter < 0) {
     throw InputError(kSource, 0, "kernel matrix",
                      "of " + std::to_string(x_.size()) +
                          " readings cannot be factorised even with jitter (duplicate locations and no noise?)");
   }
   summary_.jitter = jitter;
-  alpha_ = llt_.solve(residual_);
-  const double log_det = 2 * llt_.matrixLLT().diagonal().array().log().sum();
+  alpha_ = residual_;
+  factor_.triangularView<Eigen::Lower>().solveInPlace(alpha_);
+  factor_.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_);
+  const double log_det = 2 * factor_.diagonal().array().log().sum();
   summary_.log_marginal_likelihood = -0.5 * residual_.dot(alpha_) - 0.5 * log_det -
                                      0.5 * static_cast<double>(residual_.size()) * std::log(2 * M_PI);
 }
@@ -227,21 +249,23 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
   solver_params.max_linesearch = 40;
   solver_params.past = 1;        // also stop when the likelihood no longer improves...
   solver_params.delta = 1e-9;    // ...by this relative amount
-  // The readings ML-II sees: all, or an evenly strided subsample.
-  std::vector<Point2d> fit_x;
-  Eigen::VectorXd fit_r;
+  // The readings ML-II sees: all in one block, or interleaved blocks of at most max_fit_points
+  // (block b holds readings b, b + B, b + 2B, ...), each spanning the whole area at 1/B of the
+  // density, or only the first of those blocks (composite_likelihood off).
   const auto n = static_cast<std::size_t>(residual.size());
-  if (params.max_fit_points > 0 && n > static_cast<std::size_t>(params.max_fit_points)) {
-    const auto m = static_cast<std::size_t>(params.max_fit_points);
-    fit_r.resize(static_cast<Eigen::Index>(m));
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t i = k * n / m;
-      fit_x.push_back(x_m[i]);
-      fit_r(static_cast<Eigen::Index>(k)) = residual(static_cast<Eigen::Index>(i));
-    }
-  } else {
-    fit_x = x_m;
-    fit_r = residual;
+  const auto m = static_cast<std::size_t>(params.max_fit_points);
+  const std::size_t block_count = m > 0 && n > m ? (n + m - 1) / m : 1;
+  std::vector<std::vector<Point2d>> fit_x(params.composite_likelihood ? block_count : 1);
+  std::vector<std::vector<double>> fit_values(fit_x.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t b = i % block_count;
+    if (b >= fit_x.size()) continue;
+    fit_x[b].push_back(x_m[i]);
+    fit_values[b].push_back(residual(static_cast<Eigen::Index>(i)));
+  }
+  std::vector<Eigen::VectorXd> fit_r;
+  for (const std::vector<double>& values : fit_values) {
+    fit_r.push_back(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   }
   Objective objective(fit_x, fit_r);
   FitSummary summary;
@@ -324,10 +348,67 @@ MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, 
   return mean;
 }
 
+namespace {
+
+// sf2 exp(-|a_i - b_j|^2 inv_2l2) for rows i of `a` and columns j of `b`, a column at a time
+// with Eigen's vectorised exp; `lower_only` fills only i >= j (for a symmetric kernel). When the
+// columns lie on few distinct x and y values (grid points), the kernel is separable,
+// exp(-dx^2 c) exp(-dy^2 c), and only one exp per row and distinct coordinate is taken (a
+// 25 x 12 grid: 37 instead of 300 per row).
+Eigen::MatrixXd SeKernel(const std::vector<Point2d>& a, const std::vector<Point2d>& b, double sf2, double inv_2l2,
+                         bool lower_only) {
+  const auto n = static_cast<Eigen::Index>(a.size());
+  const auto m = static_cast<Eigen::Index>(b.size());
+  Eigen::ArrayXd ax(n), ay(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    ax(i) = a[static_cast<std::size_t>(i)].x();
+    ay(i) = a[static_cast<std::size_t>(i)].y();
+  }
+  Eigen::MatrixXd k(n, m);
+  if (!lower_only && m >= 16) {
+    std::vector<double> xs, ys;
+    for (const Point2d& p : b) {
+      xs.push_back(p.x());
+      ys.push_back(p.y());
+    }
+    for (std::vector<double>* v : {&xs, &ys}) {
+      std::sort(v->begin(), v->end());
+      v->erase(std::unique(v->begin(), v->end()), v->end());
+    }
+    if (static_cast<Eigen::Index>(xs.size() + ys.size()) * 2 <= m) {
+      Eigen::MatrixXd ex(n, static_cast<Eigen::Index>(xs.size())), ey(n, static_cast<Eigen::Index>(ys.size()));
+      for (std::size_t c = 0; c < xs.size(); ++c) {
+        ex.col(static_cast<Eigen::Index>(c)) = (sf2 * (-inv_2l2 * (ax - xs[c]).square()).exp()).matrix();
+      }
+      for (std::size_t c = 0; c < ys.size(); ++c) {
+        ey.col(static_cast<Eigen::Index>(c)) = (-inv_2l2 * (ay - ys[c]).square()).exp().matrix();
+      }
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Point2d& bj = b[static_cast<std::size_t>(j)];
+        const auto cx = std::lower_bound(xs.begin(), xs.end(), bj.x()) - xs.begin();
+        const auto cy = std::lower_bound(ys.begin(), ys.end(), bj.y()) - ys.begin();
+        k.col(j) = (ex.col(cx).array() * ey.col(cy).array()).matrix();
+      }
+      return k;
+    }
+  }
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Point2d& bj = b[static_cast<std::size_t>(j)];
+    const Eigen::Index from = lower_only ? j : 0;
+    const Eigen::Index len = n - from;
+    k.col(j).segment(from, len) =
+        (sf2 * (-inv_2l2 * ((ax.segment(from, len) - bj.x()).square() + (ay.segment(from, len) - bj.y()).square())).exp())
+            .matrix();
+  }
+  return k;
+}
+
+}  // namespace
+
 Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparameters& hyper) {
   const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
-  const double l2 = hyper.length_scale_m * hyper.length_scale_m;
-  Eigen::MatrixXd K = sf2 * (-0.5 / l2 * SquaredDistances(x_m).array()).exp().matrix();
+  Eigen::MatrixXd K = SeKernel(x_m, x_m, sf2, 0.5 / (hyper.length_scale_m * hyper.length_scale_m), true);
+  K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
   K.diagonal().array() += hyper.noise_sigma_db * hyper.noise_sigma_db;
   return K;
 }
@@ -335,18 +416,12 @@ Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparamet
 void GaussianProcess::Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,
                               Eigen::VectorXd* reading_variance_db2) const {
   const auto m = static_cast<Eigen::Index>(x.size());
-  const auto n = static_cast<Eigen::Index>(x_.size());
   const double sf2 = hyper_.signal_sigma_db * hyper_.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper_.length_scale_m * hyper_.length_scale_m);
-  Eigen::MatrixXd Ks(n, m);  // k(X, x*) column by column
-  for (Eigen::Index j = 0; j < m; ++j) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Ks(i, j) = sf2 * std::exp(-inv_2l2 * (x_[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)]).squaredNorm());
-    }
-  }
+  Eigen::MatrixXd Ks = SeKernel(x_, x, sf2, inv_2l2, false);  // k(X, x*)
   mean_db = Ks.transpose() * alpha_;
   for (Eigen::Index j = 0; j < m; ++j) mean_db(j) += MeanAt(x[static_cast<std::size_t>(j)]);
-  llt_.matrixL().solveInPlace(Ks);  // V = L^-1 k*
+  detail::SolveLowerInPlace(factor_, Ks);  // V = L^-1 k*
   variance_db2 = (sf2 - Ks.colwise().squaredNorm().transpose().array()).max(0.0).matrix();
   if (reading_variance_db2) {
     *reading_variance_db2 = variance_db2.array() + hyper_.noise_sigma_db * hyper_.noise_sigma_db;

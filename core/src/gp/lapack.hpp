@@ -13,9 +13,14 @@ namespace auf::gp::detail {
 /// (dpotrf). Returns false when `a` is not positive definite.
 bool CholeskyInPlace(Eigen::MatrixXd& a);
 
-/// From a Cholesky factor in the lower triangle (CholeskyInPlace), the lower triangle of the
-/// inverse (dpotri); the upper triangle is then mirrored so `a` holds the full inverse.
+/// From a Cholesky factor in the lower triangle (CholeskyInPlace), the inverse (as dpotri: a
+/// blocked triangular inverse, then dlauum), mirrored so `a` holds the full matrix.
 void InverseFromCholesky(Eigen::MatrixXd& a);
+/// The same without the mirroring: only the lower triangle of `a` holds the inverse.
+void InverseLowerFromCholesky(Eigen::MatrixXd& a);
+
+/// b = L^-1 b for the lower-triangular factor L in the lower triangle of `l` (dtrsm).
+void SolveLowerInPlace(const Eigen::MatrixXd& l, Eigen::MatrixXd& b);
 
 /// c = alpha a b + beta c (dgemm). \pre the shapes agree; c is resized when beta == 0.
 void MultiplyAdd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c, double alpha, double beta);

@@ -32,6 +32,57 @@ Eigen::MatrixXd InverseKernel(const std::vector<Point2d>& x, const gp::Hyperpara
   return k;
 }
 
+// The inverse kernel matrix over the readings kept, P = P0 - U U^T: the inverse at the last fit
+// with one rank-one correction per removal since. Removing reading j is the Schur complement
+// P' = P - p p^T / p_jj with p = P e_j, so U gains the column p / sqrt(p_jj), and the row and
+// column of j vanish in P'. With the mean function's basis (readings, ones, log-distances) kept
+// multiplied by P0, the posterior's alpha = P r and the diagonal of P cost O(n k) per removal
+// (k removals so far) instead of the O(n^2) of updating P itself.
+class KeptInverse {
+ public:
+  // `basis` columns: the readings, ones and log-distances (zero rows for removed readings).
+  KeptInverse(Eigen::MatrixXd p0, Eigen::MatrixXd basis, std::size_t max_removals)
+      : u_(p0.rows(), static_cast<Eigen::Index>(max_removals)), basis_(std::move(basis)) {
+    Reset(std::move(p0));
+  }
+
+  // A new first inverse (after a refit), zero at the readings already removed.
+  void Reset(Eigen::MatrixXd p0) {
+    p0_ = std::move(p0);
+    diagonal_ = p0_.diagonal();
+    p0_basis_.noalias() = p0_.selfadjointView<Eigen::Lower>() * basis_;
+    used_ = 0;
+  }
+
+  double Diagonal(Eigen::Index i) const { return diagonal_(i); }
+
+  // P r for the residual r = basis * coefficients (readings - offset - slope log-distance).
+  Eigen::VectorXd Alpha(const Eigen::Vector3d& coefficients) const {
+    const auto u = u_.leftCols(used_);
+    Eigen::VectorXd alpha = p0_basis_ * coefficients;
+    alpha.noalias() -= u * (u.transpose() * (basis_ * coefficients));
+    return alpha;
+  }
+
+  void Remove(Eigen::Index j) {
+    AUF_CHECK(used_ < u_.cols()) << "more removals than the cap";
+    const auto u = u_.leftCols(used_);
+    Eigen::VectorXd p = p0_.col(j);
+    p.noalias() -= u * u.row(j).transpose();
+    AUF_CHECK(p(j) > 0) << "inverse kernel matrix lost definiteness at reading " << j;
+    u_.col(used_) = p / std::sqrt(p(j));
+    diagonal_.array() -= u_.col(used_).array().square();
+    ++used_;
+    p0_basis_.noalias() -= p0_.col(j) * basis_.row(j);
+    basis_.row(j).setZero();
+  }
+
+ private:
+  Eigen::MatrixXd p0_, u_, basis_, p0_basis_;
+  Eigen::VectorXd diagonal_;
+  Eigen::Index used_ = 0;
+};
+
 }  // namespace
 
 AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db,
@@ -51,11 +102,19 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   const auto n = static_cast<std::size_t>(y_db.size());
   const auto cap = static_cast<std::size_t>(std::ceil(params.max_remove_fraction * static_cast<double>(n)));
 
-  // Removed readings stay in place with zero rows and columns in P = K^-1 (the Schur complement
-  // leaves exactly that), so nothing is copied around.
+  // The mean function's basis: a + b h(x), h the log-distance (zero for the constant mean).
+  Eigen::MatrixXd basis(static_cast<Eigen::Index>(n), 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    basis(k, 0) = y_db(k);
+    basis(k, 1) = 1.0;
+    basis(k, 2) = params.fit.mean == gp::MeanFunction::kLogDistance
+                      ? std::log10(std::max(1.0, (x_m[i] - *params.fit.ap_position_m).norm()))
+                      : 0.0;
+  }
   std::vector<bool> kept(n, true);
   std::size_t kept_count = n;
-  Eigen::MatrixXd P = InverseKernel(x_m, hyper);
+  KeptInverse inverse(InverseKernel(x_m, hyper), basis, cap + 1);
   gp::MeanModel mean;
   Eigen::VectorXd alpha;
   std::vector<Point2d> kept_x;
@@ -72,11 +131,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   auto update_posterior = [&]() {
     collect_kept();
     mean = gp::FitMean(kept_x, kept_y, params.fit);
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      if (kept[i]) r(static_cast<Eigen::Index>(i)) = y_db(static_cast<Eigen::Index>(i)) - mean.At(x_m[i]);
-    }
-    alpha.noalias() = P.selfadjointView<Eigen::Lower>() * r;
+    alpha = inverse.Alpha(Eigen::Vector3d(1.0, -mean.offset_db, -mean.slope_db_per_decade));
   };
   // ML-II on the readings kept (warm-started), then P = K^-1 over them, zeros elsewhere.
   auto refit_on_kept = [&]() {
@@ -86,17 +141,18 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     warm.restarts = 0;
     hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;
     ++out.fits;
-    const Eigen::MatrixXd inverse = InverseKernel(kept_x, hyper);
-    P.setZero();
+    const Eigen::MatrixXd kept_inverse = InverseKernel(kept_x, hyper);
+    Eigen::MatrixXd p0 = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     std::vector<Eigen::Index> at;
     for (std::size_t i = 0; i < n; ++i) {
       if (kept[i]) at.push_back(static_cast<Eigen::Index>(i));
     }
     for (std::size_t c = 0; c < at.size(); ++c) {
       for (std::size_t r = 0; r < at.size(); ++r) {
-        P(at[r], at[c]) = inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+        p0(at[r], at[c]) = kept_inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
       }
     }
+    inverse.Reset(std::move(p0));
   };
   update_posterior();
   while (true) {
@@ -107,7 +163,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     for (std::size_t i = 0; i < n; ++i) {
       if (!kept[i]) continue;
       const auto k = static_cast<Eigen::Index>(i);
-      const double variance = std::max(2 * sn2 - sn2 * sn2 * P(k, k), 1e-12);
+      const double variance = std::max(2 * sn2 - sn2 * sn2 * inverse.Diagonal(k), 1e-12);
       const double r = std::abs(sn2 * alpha(k)) / std::sqrt(variance);
       if (r > worst_r) {
         worst_r = r;
@@ -129,12 +185,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     kept[worst] = false;
     --kept_count;
     if (params.refit != RefitRule::kReoptimise) {
-      // The Schur complement: O(n^2), and row and column `worst` become zero.
-      const auto j = static_cast<Eigen::Index>(worst);
-      const Eigen::VectorXd p = P.col(j);
-      P.noalias() -= (p / p(j)) * p.transpose();
-      P.row(j).setZero();
-      P.col(j).setZero();
+      inverse.Remove(static_cast<Eigen::Index>(worst));
     } else {
       refit_on_kept();
     }

@@ -11,6 +11,7 @@
 
 #include "auf/core/error.hpp"
 #include "auf/core/statistics.hpp"
+#include "recovery/parallel.hpp"
 
 namespace auf::recovery {
 
@@ -24,6 +25,7 @@ void LostRecoveryParams::Validate() const {
   for (const auto* grid : {&c_grid, &gamma_grid_per_m2, &epsilon_grid_db}) {
     for (const double v : *grid) require(v > 0 && std::isfinite(v), "c_grid", "grid values must be finite and > 0");
   }
+  require(threads >= 1 && threads <= 64, "threads", "= " + std::to_string(threads) + ": must be in [1, 64]");
   require(folds >= 2, "folds", "= " + std::to_string(folds) + ": must be >= 2");
   require(max_cv_pairs >= folds, "max_cv_pairs", "= " + std::to_string(max_cv_pairs) + ": must be >= folds");
   require(min_region_pairs >= 1, "min_region_pairs", "= " + std::to_string(min_region_pairs) + ": must be >= 1");
@@ -115,8 +117,10 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
   }
   report.floor_median_difference_db = Median(all_differences);
 
-  for (std::size_t a = 0; a < aps.size(); ++a) {
-    ApLostRecovery ap;
+  // Each AP reads and writes only its own cells: the APs run in parallel, into their own slots.
+  report.aps.resize(aps.size());
+  detail::ParallelFor(aps.size(), params.threads, [&](std::size_t a) {
+    ApLostRecovery& ap = report.aps[a];
     ap.ap = static_cast<int>(a);
     ap.settings = params.fixed;
     auto fill_weak = [&](std::size_t i, Band band) {
@@ -130,10 +134,7 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
           if (aps[a].HasBand(band) && !Heard(db, i, a, band)) fill_weak(i, band);
         }
       }
-      report.filled_weak += ap.filled_weak;
-    report.too_weak += ap.too_weak;
-      report.aps.push_back(ap);
-      continue;
+      return;
     }
     // Pairs, overall and per region.
     std::vector<Point2d> x;
@@ -191,10 +192,11 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
       db.Set(i, a, lost, std::max(params.both_lost_dbm, value), Provenance::kRecoveredDualBand);
       ++(has5 ? ap.recovered_2g4 : ap.recovered_5g);
     }
+  });
+  for (const ApLostRecovery& ap : report.aps) {
     report.recovered += ap.recovered_2g4 + ap.recovered_5g;
     report.filled_weak += ap.filled_weak;
     report.too_weak += ap.too_weak;
-    report.aps.push_back(ap);
   }
   return report;
 }

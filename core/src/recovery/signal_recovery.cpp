@@ -243,7 +243,9 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
   // (a) Lost signals.
   auto start = Clock::now();
   result.after_lost = survey;
-  result.lost = RecoverLostSignals(result.after_lost, input.region_of_location, input.aps, params.lost);
+  LostRecoveryParams lost = params.lost;
+  lost.threads = params.threads;
+  result.lost = RecoverLostSignals(result.after_lost, input.region_of_location, input.aps, lost);
   result.times.lost_s = Since(start);
 
   // (b) Abnormal signals, per (region, AP, band).

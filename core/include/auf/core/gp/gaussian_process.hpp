@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "auf/core/types/geometry.hpp"
@@ -49,10 +48,14 @@ struct FitParams {
   /// Run the extra starts only when the first one ended on a bound or did not converge (on the
   /// peer's data at 1000 scans the extra starts never changed a flag or a map value).
   bool restarts_only_if_doubtful = false;
-  /// ML-II on at most this many readings (an evenly strided subsample; 0 = all). The posterior
-  /// always uses every reading. Hyperparameters are few and smooth in the data: 100 readings
-  /// over a region pin them down, and the fit's cost falls with the cube of the count.
+  /// ML-II's likelihood on blocks of at most this many readings (0 = one block of all). With
+  /// composite_likelihood the readings are dealt into interleaved blocks (reading i into block
+  /// i mod B) and the blocks' log likelihoods are summed: every reading counts, each block spans
+  /// the area at 1/B of the density, and an evaluation costs B m^3 instead of n^3. Without it,
+  /// ML-II sees the first block only (an evenly strided subsample). The posterior always uses
+  /// every reading.
   int max_fit_points = 0;
+  bool composite_likelihood = true;
   int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
   void Validate() const;                            ///< Throws ConfigError naming the field.
@@ -135,7 +138,7 @@ class GaussianProcess {
   MeanModel mean_;
   Hyperparameters hyper_;
   FitSummary summary_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd factor_;     ///< L of K = L L^T in the lower triangle (the upper is K's).
   Eigen::VectorXd alpha_;      ///< K^-1 residual.
 };
 

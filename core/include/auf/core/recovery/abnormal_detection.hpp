@@ -6,10 +6,12 @@
 /// the GP is refitted and the test repeats until no residual exceeds it.
 ///
 /// Refit rule. kFixed (the default) keeps the first fit's hyperparameters and only removes the
-/// reading from the posterior, exactly and in O(n^2) per removal: the inverse kernel matrix
-/// without row and column j is the Schur complement P' = P_-j,-j - P_-j,j P_j,-j / P_jj, and it
-/// gives the residuals' variances directly (Sigma*_i = 2 sigma_n^2 - sigma_n^4 P_ii at a training
-/// point). kReoptimise re-estimates the hyperparameters after every removal (warm-started): the
+/// reading from the posterior, exactly: the inverse kernel matrix without row and column j is
+/// the Schur complement P' = P_-j,-j - P_-j,j P_j,-j / P_jj, and it gives the residuals'
+/// variances directly (Sigma*_i = 2 sigma_n^2 - sigma_n^4 P_ii at a training point). The
+/// complements are kept as rank-one corrections to the first inverse, so the k-th removal costs
+/// O(n k), not the O(n^2) of a Cholesky downdate or of updating P (peer data, 3000 scans: 19
+/// removals per task of 750 readings). kReoptimise re-estimates the hyperparameters after every removal (warm-started): the
 /// noise estimate then shrinks with each removal and the 1.96 rule keeps peeling the Gaussian
 /// tails of normal readings (the peer measured precision 0.32 at 1000 scans against about 0.9
 /// with fixed hyperparameters), so it is there to be measured, not used.
@@ -40,13 +42,15 @@ struct AbnormalDetectionParams {
   int min_readings = 8;              ///< Fewer readings: no test (a GP needs support).
   RefitRule refit = RefitRule::kFixed;
   /// The first fit (and the re-optimisations): extra starts only when the first ends on a bound
-  /// or does not converge (on the peer's data they never changed a flag), and ML-II on at most
-  /// 400 readings (peer data, 3000 scans, 750 per task: 3.5x faster, precision 0.966 for 0.975
-  /// with all, recall 0.985 for 0.989; below about 250 readings a subsample did cost precision).
+  /// or does not converge (on the peer's data they never changed a flag), and ML-II on the
+  /// composite likelihood of interleaved blocks of at most 100 readings. Peer data, 3000 scans
+  /// (750 readings per task): precision 0.978 / recall 0.987 against 0.977 / 0.988 with exact
+  /// ML-II on 400 readings, 2.5x faster; an evenly strided subsample of 100 instead lost
+  /// precision (0.82), as the fit then sees a seventh of the data.
   gp::FitParams fit = [] {
     gp::FitParams p;
     p.restarts_only_if_doubtful = true;
-    p.max_fit_points = 400;
+    p.max_fit_points = 100;
     return p;
   }();
   void Validate() const;             ///< Throws ConfigError naming the field.

@@ -42,6 +42,7 @@ struct LostRecoveryParams {
   /// on average, 4-7 dB too strong. -infinity: recover every value (the peer's rule).
   double too_weak_below_dbm = -88.0;
   std::uint64_t seed = 1;                             ///< Fold assignment.
+  int threads = 1;                                    ///< APs in parallel (the result does not depend on it).
   void Validate() const;                              ///< Throws ConfigError naming the field.
 };
 

@@ -13,7 +13,7 @@
 ///
 /// Rules (documented choices):
 ///  - The map's GP re-runs ML-II on the recovered cells, warm-started from stage (b)'s final
-///    hyperparameters of the task, on at most map_max_fit_points cells: (b)'s hyperparameters
+///    hyperparameters of the task, on blocks of map_max_fit_points cells: (b)'s hyperparameters
 ///    were fitted with the outliers in, so their noise is too large for the map (peer data, 1000
 ///    scans: map RMSE 0.73 / 0.93 dB against 0.81 / 0.99 reusing them). map_reoptimise = false
 ///    reuses them (one factorisation per task).
@@ -47,7 +47,7 @@ struct SignalRecoveryParams {
   AbnormalDetectionParams abnormal;
   double match_radius_m = 1.0;
   bool map_reoptimise = true;
-  int map_max_fit_points = 300;  ///< With map_reoptimise: ML-II on at most this many cells (0 = all).
+  int map_max_fit_points = 100;  ///< With map_reoptimise: ML-II's likelihood blocks (gp::FitParams::max_fit_points).
   double border_margin_m = 1.6;
   /// The map also fits the readings at the weak value (lost on both bands, or never recovered):
   /// off, they are left out (a lost reading says nothing of the signal there); on, they enter as
