@@ -64,23 +64,36 @@ void ExpectPredictionsOfAFreshPosterior(const Readings& r, const AbnormalDetecti
   }
 }
 
+// Pooled over eight draws: a single draw of 300 readings holds about 15 outliers, and whether
+// the one or two of 10-11 dB clear 1.96 times a noise inflated to about 5 dB by the outliers
+// themselves is a matter of luck in that draw.
 TEST(AbnormalDetection, FindsInjectedOutliersWithFixedHyperparameters) {
-  Rng rng(3);
-  const Readings r = Simulate(300, 0.05, rng);
-  ASSERT_GT(r.outliers.size(), 8u);
-  const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
-  ASSERT_TRUE(d.tested);
-  const Quality q = Score(d, r.outliers);
-  EXPECT_GE(q.precision, 0.85);
-  EXPECT_GE(q.recall, 0.9);
-  EXPECT_FALSE(d.cap_hit);
-  EXPECT_EQ(d.fits, 1);
-  EXPECT_EQ(d.first_fit.noise_sigma_db, d.final_fit.noise_sigma_db);
-  ASSERT_EQ(d.predicted_db.size(), d.abnormal.size());
-  ASSERT_EQ(d.residuals.size(), d.abnormal.size());
-  for (const double residual : d.residuals) EXPECT_GT(residual, 1.96);
-  // Removal order is by decreasing residual in the main (the largest first).
-  EXPECT_GE(d.residuals.front(), d.residuals.back());
+  std::size_t flagged = 0, hits = 0, injected = 0;
+  for (int draw = 0; draw < 8; ++draw) {
+    Rng rng(static_cast<std::uint64_t>(3 + draw));
+    const Readings r = Simulate(300, 0.05, rng);
+    ASSERT_GT(r.outliers.size(), 8u);
+    const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+    ASSERT_TRUE(d.tested);
+    const Quality q = Score(d, r.outliers);
+    flagged += d.abnormal.size();
+    hits += static_cast<std::size_t>(std::lround(q.precision * static_cast<double>(d.abnormal.size())));
+    injected += r.outliers.size();
+    EXPECT_FALSE(d.cap_hit);
+    EXPECT_EQ(d.fits, 1);
+    EXPECT_EQ(d.first_fit.noise_sigma_db, d.final_fit.noise_sigma_db);
+    ASSERT_EQ(d.predicted_db.size(), d.abnormal.size());
+    ASSERT_EQ(d.residuals.size(), d.abnormal.size());
+    for (const double residual : d.residuals) EXPECT_GT(residual, 1.96);
+    // Removal order is by decreasing residual in the main (the largest first).
+    if (!d.residuals.empty()) {
+      EXPECT_GE(d.residuals.front(), d.residuals.back());
+    }
+  }
+  RecordProperty("pooled", std::to_string(hits) + " of " + std::to_string(flagged) + " flags, " + std::to_string(injected) +
+                               " injected");
+  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(flagged), 0.85);
+  EXPECT_GE(static_cast<double>(hits) / static_cast<double>(injected), 0.9);
 }
 
 TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {

@@ -66,33 +66,38 @@ TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
   }
 }
 
-// The likelihood of the readings dealt into interleaved blocks: the blocks' sum, and with one
-// block the exact fit.
+// The likelihood of the readings dealt into blocks: the blocks' sum, spatial blocks compact and
+// balanced, and with one block the exact fit.
 TEST(GaussianProcess, CompositeLikelihoodRecoversTheHyperparameters) {
   Rng rng(8);
   const Hyperparameters truth{6.0, 3.0, 2.0};
   const Sample s = DrawFromGp(600, 30, truth, -60, rng);
-  FitParams composite;
-  composite.max_fit_points = 100;
-  const HyperparameterFit fit = FitHyperparameters(s.x, s.y, composite);
-  EXPECT_NEAR(fit.hyperparameters.length_scale_m, truth.length_scale_m, 0.25 * truth.length_scale_m);
-  EXPECT_NEAR(fit.hyperparameters.noise_sigma_db, truth.noise_sigma_db, 0.2 * truth.noise_sigma_db);
-  EXPECT_NEAR(fit.hyperparameters.signal_sigma_db, truth.signal_sigma_db, 0.4 * truth.signal_sigma_db);
-  // The summed likelihood at the optimum is the blocks' own: six blocks of 100.
-  Eigen::Vector3d theta(std::log(fit.hyperparameters.signal_sigma_db), std::log(fit.hyperparameters.length_scale_m),
-                        std::log(fit.hyperparameters.noise_sigma_db));
-  double sum = 0;
-  for (std::size_t b = 0; b < 6; ++b) {
-    std::vector<Point2d> x;
-    std::vector<double> r;
-    for (std::size_t i = b; i < s.x.size(); i += 6) {
-      x.push_back(s.x[i]);
-      r.push_back(s.y(static_cast<Eigen::Index>(i)) - s.y.mean());
+  for (const CompositeBlocks blocks : {CompositeBlocks::kSpatial, CompositeBlocks::kInterleaved}) {
+    FitParams composite;
+    composite.max_fit_points = 100;
+    composite.composite_blocks = blocks;
+    const HyperparameterFit fit = FitHyperparameters(s.x, s.y, composite);
+    EXPECT_NEAR(fit.hyperparameters.length_scale_m, truth.length_scale_m, 0.25 * truth.length_scale_m);
+    EXPECT_NEAR(fit.hyperparameters.noise_sigma_db, truth.noise_sigma_db, 0.2 * truth.noise_sigma_db);
+    EXPECT_NEAR(fit.hyperparameters.signal_sigma_db, truth.signal_sigma_db, 0.4 * truth.signal_sigma_db);
+    if (blocks != CompositeBlocks::kInterleaved) continue;
+    // The summed likelihood at the optimum is the blocks' own: six blocks of 100, reading i in
+    // block i mod 6.
+    const Eigen::Vector3d theta(std::log(fit.hyperparameters.signal_sigma_db), std::log(fit.hyperparameters.length_scale_m),
+                                std::log(fit.hyperparameters.noise_sigma_db));
+    double sum = 0;
+    for (std::size_t b = 0; b < 6; ++b) {
+      std::vector<Point2d> x;
+      std::vector<double> r;
+      for (std::size_t i = b; i < s.x.size(); i += 6) {
+        x.push_back(s.x[i]);
+        r.push_back(s.y(static_cast<Eigen::Index>(i)) - s.y.mean());
+      }
+      sum += LogMarginalLikelihood(x, Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())),
+                                   theta, nullptr);
     }
-    sum += LogMarginalLikelihood(x, Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())), theta,
-                                 nullptr);
+    EXPECT_NEAR(fit.summary.log_marginal_likelihood, sum, 1e-6 * std::abs(sum));
   }
-  EXPECT_NEAR(fit.summary.log_marginal_likelihood, sum, 1e-6 * std::abs(sum));
   // Blocks at least as large as the data: the exact fit, bit for bit.
   FitParams exact, one_block;
   one_block.max_fit_points = 600;

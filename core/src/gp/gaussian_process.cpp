@@ -8,6 +8,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -210,6 +211,54 @@ void GaussianProcess::Factorise() {
                                      0.5 * static_cast<double>(residual_.size()) * std::log(2 * M_PI);
 }
 
+namespace {
+
+// Blocks of at most `m` readings for the composite likelihood, B = ceil(n / m) of them.
+// Interleaved: reading i into block i mod B. Spatial: the readings are split recursively across
+// the longer side of their bounding box, in proportion to the blocks each side is to hold (ties
+// by index, so the split is deterministic), down to one block per part.
+std::vector<std::vector<std::size_t>> Blocks(const std::vector<Point2d>& x, std::size_t m, CompositeBlocks kind) {
+  const std::size_t n = x.size();
+  const std::size_t count = (n + m - 1) / m;
+  std::vector<std::vector<std::size_t>> blocks;
+  if (kind == CompositeBlocks::kInterleaved) {
+    blocks.resize(count);
+    for (std::size_t i = 0; i < n; ++i) blocks[i % count].push_back(i);
+    return blocks;
+  }
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  std::vector<std::pair<std::vector<std::size_t>, std::size_t>> pending{{std::move(all), count}};
+  while (!pending.empty()) {
+    auto [part, parts] = std::move(pending.back());
+    pending.pop_back();
+    if (parts <= 1) {
+      blocks.push_back(std::move(part));
+      continue;
+    }
+    Point2d lo = x[part.front()], hi = lo;
+    for (const std::size_t i : part) {
+      lo = lo.cwiseMin(x[i]);
+      hi = hi.cwiseMax(x[i]);
+    }
+    const int axis = (hi - lo).x() >= (hi - lo).y() ? 0 : 1;
+    const std::size_t lower_parts = parts / 2;
+    const auto cut = part.begin() + static_cast<std::ptrdiff_t>(part.size() * lower_parts / parts);
+    std::nth_element(part.begin(), cut, part.end(), [&](std::size_t a, std::size_t b) {
+      return x[a](axis) < x[b](axis) || (x[a](axis) == x[b](axis) && a < b);
+    });
+    std::vector<std::size_t> upper(cut, part.end());
+    part.erase(cut, part.end());
+    std::sort(part.begin(), part.end());
+    std::sort(upper.begin(), upper.end());
+    pending.emplace_back(std::move(upper), parts - lower_parts);
+    pending.emplace_back(std::move(part), lower_parts);
+  }
+  return blocks;
+}
+
+}  // namespace
+
 HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
   params.Validate();
   CheckInputs(x_m, y_db);
@@ -249,19 +298,27 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
   solver_params.max_linesearch = 40;
   solver_params.past = 1;        // also stop when the likelihood no longer improves...
   solver_params.delta = 1e-9;    // ...by this relative amount
-  // The readings ML-II sees: all in one block, or interleaved blocks of at most max_fit_points
-  // (block b holds readings b, b + B, b + 2B, ...), each spanning the whole area at 1/B of the
-  // density, or only the first of those blocks (composite_likelihood off).
+  // The readings ML-II sees: all in one block, or blocks of at most max_fit_points.
   const auto n = static_cast<std::size_t>(residual.size());
   const auto m = static_cast<std::size_t>(params.max_fit_points);
-  const std::size_t block_count = m > 0 && n > m ? (n + m - 1) / m : 1;
-  std::vector<std::vector<Point2d>> fit_x(params.composite_likelihood ? block_count : 1);
-  std::vector<std::vector<double>> fit_values(fit_x.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t b = i % block_count;
-    if (b >= fit_x.size()) continue;
-    fit_x[b].push_back(x_m[i]);
-    fit_values[b].push_back(residual(static_cast<Eigen::Index>(i)));
+  std::vector<std::vector<std::size_t>> blocks;
+  if (m == 0 || n <= m) {
+    blocks.emplace_back(n);
+    std::iota(blocks.back().begin(), blocks.back().end(), std::size_t{0});
+  } else if (params.composite_likelihood) {
+    blocks = Blocks(x_m, m, params.composite_blocks);
+  } else {
+    blocks.emplace_back();
+    const std::size_t stride = (n + m - 1) / m;
+    for (std::size_t i = 0; i < n; i += stride) blocks.back().push_back(i);
+  }
+  std::vector<std::vector<Point2d>> fit_x(blocks.size());
+  std::vector<std::vector<double>> fit_values(blocks.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    for (const std::size_t i : blocks[b]) {
+      fit_x[b].push_back(x_m[i]);
+      fit_values[b].push_back(residual(static_cast<Eigen::Index>(i)));
+    }
   }
   std::vector<Eigen::VectorXd> fit_r;
   for (const std::vector<double>& values : fit_values) {

@@ -32,6 +32,12 @@ enum class MeanFunction {
   kLogDistance,  ///< a + b log10(max(d, 1 m)), d the distance to FitParams::ap_position_m.
 };
 
+/// How the composite likelihood deals the readings into blocks.
+enum class CompositeBlocks {
+  kSpatial,      ///< Compact blocks (recursive median splits): each keeps the full reading density.
+  kInterleaved,  ///< Reading i into block i mod B: each spans the area at 1/B of the density.
+};
+
 struct FitParams {
   MeanFunction mean = MeanFunction::kConstant;
   std::optional<Point2d> ap_position_m;            ///< Required by kLogDistance.
@@ -49,13 +55,13 @@ struct FitParams {
   /// peer's data at 1000 scans the extra starts never changed a flag or a map value).
   bool restarts_only_if_doubtful = false;
   /// ML-II's likelihood on blocks of at most this many readings (0 = one block of all). With
-  /// composite_likelihood the readings are dealt into interleaved blocks (reading i into block
-  /// i mod B) and the blocks' log likelihoods are summed: every reading counts, each block spans
-  /// the area at 1/B of the density, and an evaluation costs B m^3 instead of n^3. Without it,
-  /// ML-II sees the first block only (an evenly strided subsample). The posterior always uses
-  /// every reading.
+  /// composite_likelihood the readings are dealt into blocks (composite_blocks) and the blocks'
+  /// log likelihoods are summed: every reading counts, and an evaluation costs B m^3 instead of
+  /// n^3. Without it, ML-II sees an evenly strided subsample of m readings. The posterior always
+  /// uses every reading.
   int max_fit_points = 0;
   bool composite_likelihood = true;
+  CompositeBlocks composite_blocks = CompositeBlocks::kSpatial;
   int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
   void Validate() const;                            ///< Throws ConfigError naming the field.

@@ -43,9 +43,9 @@ struct AbnormalDetectionParams {
   RefitRule refit = RefitRule::kFixed;
   /// The first fit (and the re-optimisations): extra starts only when the first ends on a bound
   /// or does not converge (on the peer's data they never changed a flag), and ML-II on the
-  /// composite likelihood of interleaved blocks of at most 100 readings. Peer data, 3000 scans
-  /// (750 readings per task): precision 0.978 / recall 0.987 against 0.977 / 0.988 with exact
-  /// ML-II on 400 readings, 2.5x faster; an evenly strided subsample of 100 instead lost
+  /// composite likelihood of spatially compact blocks of at most 100 readings. Peer data, 3000
+  /// scans (750 readings per task): precision 0.973 / recall 0.987 against 0.977 / 0.988 with
+  /// exact ML-II on 400 readings, 2.5x faster; an evenly strided subsample of 100 instead lost
   /// precision (0.82), as the fit then sees a seventh of the data.
   gp::FitParams fit = [] {
     gp::FitParams p;

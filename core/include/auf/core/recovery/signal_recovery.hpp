@@ -16,7 +16,10 @@
 ///    hyperparameters of the task, on blocks of map_max_fit_points cells: (b)'s hyperparameters
 ///    were fitted with the outliers in, so their noise is too large for the map (peer data, 1000
 ///    scans: map RMSE 0.73 / 0.93 dB against 0.81 / 0.99 reusing them). map_reoptimise = false
-///    reuses them (one factorisation per task).
+///    reuses them (one factorisation per task). The blocks are spatially compact: on the
+///    simulated floors (static multipath decorrelating within 1 m) interleaved blocks, each at a
+///    fraction of the density, made the maps 0.3-0.6 dB worse than one strided subsample of 300,
+///    compact ones 0.3-0.4 dB better; on the peer's data both are equal.
 ///  - Each region's map fit also takes the cells within border_margin_m of its grid points, so
 ///    neighbouring regions' maps agree at their common border (0: the region's own cells only,
 ///    as the peer does).
