@@ -1,5 +1,6 @@
 #include "auf/gui/authors_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -7,6 +8,7 @@
 #include <tuple>
 
 #include "auf/core/error.hpp"
+#include "auf/core/io/dataset_formats.hpp"
 #include "auf/core/io/scan_logs.hpp"
 #include "auf/core/statistics.hpp"
 #include "auf/core/io/atomic_file.hpp"
@@ -84,7 +86,21 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
   const std::size_t aps = survey.aps.size();
 
   recovery::SignalRecoveryInput input;
-  input.survey = DatabaseFromScans(survey.scans, aps);
+  // With a pose latency the survey's readings sit where the robot was latency_s before each time
+  // stamp (the log's own poses, interpolated; clamped to the first pose before the log starts).
+  // The scans keep their order, so they still match the authors' files one for one.
+  std::vector<Scan> located = survey.scans;
+  if (request.pose_latency_s != 0.0) {
+    std::vector<TimedPose> trajectory;
+    for (const Scan& s : survey.scans) {
+      if (trajectory.empty() || s.t_s > trajectory.back().t_s) trajectory.push_back({s.t_s, s.pose_in_map});
+    }
+    for (Scan& s : located) {
+      const double at = std::clamp(s.t_s - request.pose_latency_s, trajectory.front().t_s, trajectory.back().t_s);
+      s.pose_in_map = InterpolatePose(trajectory, at).value_or(s.pose_in_map);
+    }
+  }
+  input.survey = DatabaseFromScans(located, aps);
   input.region_of_location.assign(survey.scans.size(), 0);  // one site, one region (86-108 scans)
   input.aps = survey.aps;
   for (const Scan& s : map.scans) input.grid_m.push_back(s.pose_in_map.position_m);
@@ -186,7 +202,7 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
     pf.speed_sigma_mps = request.walk_speed_mps;  // from standing to twice the speed
     const std::vector<Localized> localized =
         LocalizeWalks(nullptr, {walk}, {{"raw", &raw}, {"lost_recovered", &lost}, {"abnormal_recovered", &abnormal}, {"baseline", &baseline}},
-                      aps, localization::LocalizerParams{}, pf, Rng(1));
+                      aps, localization::LocalizerParams{}, pf, Rng(1), true, request.pf_odometry);
     // The authors' files for the same database: survey0 raw, recover0 lost-recovered, recover1
     // (with their resurvey) beside auf's abnormal-recovered (no resurvey here), sojourn baseline.
     const std::map<std::string, std::string> theirs_of = {

@@ -10,14 +10,18 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
                                      const std::vector<std::pair<std::string, const FingerprintMap*>>& maps,
                                      std::size_t ap_count, const localization::LocalizerParams& localizer_params,
                                      const localization::ParticleFilterParams& particle_filter, Rng rng,
-                                     bool filter) {
+                                     bool filter, bool odometry) {
   std::vector<std::vector<localization::Observation>> observations(walks.size());
   std::vector<std::vector<double>> times(walks.size());
+  std::vector<std::vector<Point2d>> displacements(walks.size());
   std::vector<Point2d> truth;
   for (std::size_t w = 0; w < walks.size(); ++w) {
     for (const Scan& scan : walks[w].scans) {
       observations[w].push_back(localization::ObservationOf(scan, ap_count));
       times[w].push_back(scan.t_s);
+      // The move since the walk's previous scan (truth.back() is that scan's pose).
+      displacements[w].push_back(displacements[w].empty() ? Point2d(Point2d::Zero())
+                                                          : Point2d(scan.pose_in_map.position_m - truth.back()));
       truth.push_back(scan.pose_in_map.position_m);
     }
   }
@@ -40,8 +44,11 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
       append(0, localizer.Knn(observations[w]));
       append(1, localizer.Bayes(observations[w]));
       if (!filter) continue;
-      append(2, particles.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn")));
-      append(3, particles.Track(observations[w], times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes")));
+      const std::vector<Point2d>* moves = odometry ? &displacements[w] : nullptr;
+      append(2, particles.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn"),
+                                moves));
+      append(3, particles.Track(observations[w], times[w], localization::PfLikelihood::kBayes,
+                                rng.Fork(database + walk + "/bayes"), moves));
     }
     for (std::size_t k = first; k < out.size(); ++k) {
       for (std::size_t i = 0; i < truth.size(); ++i) out[k].errors_m.push_back((out[k].estimate_m[i] - truth[i]).norm());

@@ -28,12 +28,14 @@ struct Localized {
 /// KNN and Bayes on each map, each alone and (with `filter`) refined by the particle filter
 /// (walls may be null). The truth of a scan is its pose_in_map; the localizers never read it.
 /// Without `filter` (test scans taken standing at reference points, in no walking order) only
-/// knn and bayes are returned.
+/// knn and bayes are returned. With `odometry` the filter moves its particles by the walk's own
+/// displacements between scans (a robot's logged poses, as its odometry would give them) instead
+/// of the pedestrian model.
 std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vector<robot::TestWalk>& walks,
                                      const std::vector<std::pair<std::string, const FingerprintMap*>>& maps,
                                      std::size_t ap_count, const localization::LocalizerParams& localizer,
                                      const localization::ParticleFilterParams& particle_filter, Rng rng,
-                                     bool filter = true);
+                                     bool filter = true, bool odometry = false);
 
 /// localization.FLOOR.DB.ALGO.{mean_m, median_m, p75_m, p80_m, p95_m, max_m} and the error samples.
 void RecordLocalization(RunWriter& writer, const std::string& floor, const Localized& localized);

@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
     sub->add_option("--walk-speed", request.walk_speed_mps,
                     "Particle filter walking speed for the test walks, m/s (default: a pedestrian, 1.2)")
         ->check(CLI::NonNegativeNumber);
+    sub->add_flag("--pf-odometry", request.pf_odometry,
+                  "Particle filter: follow each test log's own pose displacements (a robot's odometry) instead of a walking model");
     sub->add_flag("--strict", request.strict, "Reject a file on its first malformed row (default: skip and count it)");
     sub->add_flag("--no-recovery", no_recovery, "Store the surveys only: no recovery, maps or localization");
     sub->add_flag("!--keep-local-macs", request.cleaning.exclude_locally_administered,
@@ -272,6 +274,11 @@ int main(int argc, char** argv) {
   recover_authors->add_option("--walk-speed", authors_request.walk_speed_mps,
                               "The test walk's speed for the particle filter's motion model, m/s")
       ->capture_default_str();
+  recover_authors->add_option("--pose-latency", authors_request.pose_latency_s,
+                              "Seconds the survey's readings lag their time stamps (re-times its own poses)")
+      ->capture_default_str();
+  recover_authors->add_flag("--pf-odometry", authors_request.pf_odometry,
+                            "Particle filter: follow the test walk's logged pose displacements (the robot's odometry)");
   recover_authors->add_option("--out", authors_out,
                               "Run folder to write with the comparison's report (default: print the comparison as JSON)");
 

@@ -361,7 +361,8 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
                                  {"strict", request.strict},
                                  {"recover", request.recover},
                                  {"pose_latency_s", request.pose_latency_s},
-                                 {"walk_speed_mps", request.walk_speed_mps}};
+                                 {"walk_speed_mps", request.walk_speed_mps},
+                                 {"pf_odometry", request.pf_odometry}};
   for (const auto* list : {&request.scans, &request.tests}) {
     for (const fs::path& input : *list) {
       if (fs::is_regular_file(input)) writer.RecordInputFile(input);
@@ -396,6 +397,7 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
       stage.particle_filter.speed_mps = request.walk_speed_mps;
       stage.particle_filter.speed_sigma_mps = request.walk_speed_mps;
     }
+    stage.pf_odometry = request.pf_odometry;
     if (request.recover) PruneRareRadios(&floor, stage.min_radio_scans, &imported.diagnostics);
     StoreFloor(writer, floor.name, floor.map, floor.survey.aps);
     Survey survey;

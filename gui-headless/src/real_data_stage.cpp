@@ -211,7 +211,8 @@ void RecoverImportedFloor(RunWriter& writer, ImportedFloor floor, const RealData
     const std::vector<Localized> localized = LocalizeWalks(
         floor.map.empty() ? nullptr : &floor.map, {walk},
         {{"raw", &raw_map}, {"lost_recovered", &lost_map}, {"abnormal_recovered", &result.map}},
-        aps.size(), params.localizer, params.particle_filter, rng.Fork(key), floor.tests_are_walks);
+        aps.size(), params.localizer, params.particle_filter, rng.Fork(key), floor.tests_are_walks,
+        params.pf_odometry);
     for (const Localized& l : localized) RecordLocalization(writer, key, l);
     metrics.Set("localization." + key + ".test_scans", static_cast<double>(test.scans.size()));
   }

@@ -49,6 +49,9 @@ struct RealDataStageParams {
   std::size_t min_radio_scans = 5;
   /// A survey wider than this is refused as a coordinate error (a building, not a city).
   double max_extent_m = 3000.0;
+  /// The particle filter follows each test walk's own displacements between scans (its logged
+  /// poses, as the robot's odometry gives them) instead of the pedestrian model.
+  bool pf_odometry = false;
   int threads = 2;
   localization::LocalizerParams localizer;
   localization::ParticleFilterParams particle_filter;

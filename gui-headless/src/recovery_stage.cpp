@@ -278,6 +278,13 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   // floors have APs out of range in much of the area; leaving those readings out lets the GP
   // extrapolate a heard-level signal into them, which doubled localization errors).
   recovery_params.map_weak_readings = true;
+  // Every weak reading, not one per 1.6 m square: the thinning was a speed measure for the
+  // exact ML-II; with the block likelihood the default scenario's maps cost 30 -> 94 s (3F), and
+  // the maps say "not heard" where the phones do not hear: localization means 0.1-0.4 m lower on
+  // every database (AuF Bayes + PF 1.80 -> 1.58 m on 3F, 1.83 -> 1.71 m on 6F), map RMSE
+  // 4.71 -> 4.52 dB (3F), and the raw no-sojourn database, whose lost readings are all weak,
+  // is no longer smoothed over (lost recovery's KNN gain -8 % -> -19 % on 3F, -18 % -> -34 % on 6F).
+  recovery_params.map_weak_spacing_m = 0.0;
   double recovery_s = 0, map_s = 0;
 
   // Day 0: the AuF survey without sojourn and stages (a)-(d).

@@ -48,6 +48,18 @@ Observation ObserveAt(const FingerprintMap& map, std::size_t point) {
   return o;
 }
 
+// A scan at p: the map's law plus Gaussian noise of sigma_db, the unheard radio lost.
+Observation NoisyObservation(const Point2d& p, double sigma_db, Rng& rng) {
+  Observation o(6);
+  for (int a = 0; a < 3; ++a) {
+    for (const Band band : kBands) {
+      const double mu = (a == 2 && band == Band::k5G && p.x() > 10) ? -100.0 : MeanAt(p, a, band);
+      o(2 * a + BandIndex(band)) = mu <= -100 ? std::numeric_limits<double>::quiet_NaN() : mu + rng.Normal(0, sigma_db);
+    }
+  }
+  return o;
+}
+
 TEST(FingerprintLocalizer, AnExactFingerprintIsFoundByBayesAndKnn) {
   const FingerprintMap map = MakeMap();
   LocalizerParams one;
@@ -144,14 +156,7 @@ TEST(ParticleFilter, RefinesANoisyWalkAndIsDeterministic) {
   std::vector<Point2d> truth;
   for (int k = 0; k < 7; ++k) {
     const Point2d p(1.0 + 3.0 * k, 5.0);
-    Observation o(6);
-    for (int a = 0; a < 3; ++a) {
-      for (const Band band : kBands) {
-        const double mu = (a == 2 && band == Band::k5G && p.x() > 10) ? -100.0 : MeanAt(p, a, band);
-        o(2 * a + BandIndex(band)) = mu <= -100 ? std::numeric_limits<double>::quiet_NaN() : mu + rng.Normal(0, 4.0);
-      }
-    }
-    walk.push_back(o);
+    walk.push_back(NoisyObservation(p, 4.0, rng));
     t.push_back(2.5 * k);
     truth.push_back(p);
   }
@@ -178,6 +183,50 @@ TEST(ParticleFilter, RefinesANoisyWalkAndIsDeterministic) {
   ParticleFilterParams bad;
   bad.temperature = 0;
   EXPECT_THROW(ParticleFilter(localizer, nullptr, bad), ConfigError);
+}
+
+// A robot's odometry: the particles follow the measured moves. A stop-and-go walk (0.5 m/s,
+// standing at two places) with noisy readings, which the walking model cannot follow as well.
+TEST(ParticleFilter, OdometryFollowsTheMovesAndBeatsTheWalkingModel) {
+  const FingerprintMap map = MakeMap();
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  Rng rng(12);
+  std::vector<Observation> walk;
+  std::vector<double> t;
+  std::vector<Point2d> truth, moves;
+  Point2d p(1.0, 2.0);
+  for (int k = 0; k < 24; ++k) {
+    const bool standing = (k >= 6 && k < 10) || (k >= 16 && k < 19);
+    const Point2d step = standing ? Point2d(0, 0) : (k < 12 ? Point2d(1.5, 0.0) : Point2d(0.5, 0.5));
+    if (k > 0) p += step;
+    walk.push_back(NoisyObservation(p, 5.0, rng));
+    t.push_back(3.0 * k);
+    truth.push_back(p);
+    moves.push_back(k == 0 ? Point2d(0, 0) : step);
+  }
+  ParticleFilterParams params;
+  params.particles = 1000;
+  params.speed_mps = 0.5;
+  params.speed_sigma_mps = 0.5;
+  const ParticleFilter filter(localizer, nullptr, params);
+  auto mean_error = [&](const std::vector<Point2d>& estimate) {
+    std::vector<double> e;
+    for (std::size_t k = 0; k < estimate.size(); ++k) e.push_back((estimate[k] - truth[k]).norm());
+    return SummarizeErrors(e).mean_m;
+  };
+  const double walking = mean_error(filter.Track(walk, t, PfLikelihood::kBayes, Rng(5)));
+  const std::vector<Point2d> followed = filter.Track(walk, t, PfLikelihood::kBayes, Rng(5), &moves);
+  RecordProperty("mean_error", std::to_string(walking) + " walking, " + std::to_string(mean_error(followed)) + " odometry");
+  EXPECT_LT(mean_error(followed), walking);
+  EXPECT_LT(mean_error(followed), 1.5);
+  EXPECT_EQ(filter.Track(walk, t, PfLikelihood::kBayes, Rng(5), &moves), followed);
+  // The estimate moves as the odometry says between two scans, within its noise.
+  EXPECT_LT((followed[8] - followed[7]).norm(), 0.5);
+  std::vector<Point2d> short_moves(moves.begin(), moves.end() - 1);
+  EXPECT_THROW(filter.Track(walk, t, PfLikelihood::kBayes, Rng(1), &short_moves), InputError);
+  std::vector<Point2d> nan_moves = moves;
+  nan_moves[4].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(filter.Track(walk, t, PfLikelihood::kBayes, Rng(1), &nan_moves), InputError);
 }
 
 TEST(ParticleFilter, ParticlesDoNotWalkThroughWalls) {

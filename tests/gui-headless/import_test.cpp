@@ -192,6 +192,29 @@ TEST(Import, PoseLatencyRetimesTheLogsOwnPoses) {
 }
 
 
+// --pf-odometry: the filter follows the test log's own displacements (a robot's odometry)
+// instead of walking at a pedestrian's speed, and the single-scan estimates are unchanged.
+TEST(Import, PfOdometryFollowsTheTestLogsPoses) {
+  TempDir dir;
+  RunImport(LabRequest(dir), dir / "walking");
+  ImportRequest odometry = LabRequest(dir);
+  odometry.pf_odometry = true;
+  RunImport(odometry, dir / "odometry");
+  const RunFolder walking(dir / "walking"), followed(dir / "odometry");
+  EXPECT_EQ(followed.manifest["import"]["pf_odometry"], true);
+  for (const char* db : {"raw", "lost_recovered", "abnormal_recovered"}) {
+    SCOPED_TRACE(db);
+    const std::string key = std::string("localization.lab.") + db + ".";
+    EXPECT_EQ(followed.metrics.Get(key + "bayes.mean_m"), walking.metrics.Get(key + "bayes.mean_m"));
+    const double pf = followed.metrics.Get(key + "bayes_pf.mean_m").value_or(99);
+    RecordProperty(std::string(db) + "_bayes_pf", std::to_string(pf) + " with odometry, " +
+                                                      std::to_string(walking.metrics.Get(key + "bayes_pf.mean_m").value_or(99)) +
+                                                      " walking");
+    EXPECT_LT(pf, walking.metrics.Get(key + "bayes_pf.mean_m").value_or(0));
+    EXPECT_LT(pf, followed.metrics.Get(key + "bayes.mean_m").value_or(0));
+  }
+}
+
 TEST(ImportCli, PairsStrictAndExport) {
   TempDir dir;
   LabRequest(dir);

@@ -1,5 +1,7 @@
 #include "auf/core/localization/particle_filter.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,6 +29,9 @@ void ParticleFilterParams::Validate() const {
   require(max_wall_retries >= 0, "max_wall_retries", max_wall_retries, "must be >= 0");
   require(initial_sigma_m >= 0, "initial_sigma_m", initial_sigma_m, "must be >= 0");
   require(injection_fraction >= 0 && injection_fraction < 1, "injection_fraction", injection_fraction, "must be in [0, 1)");
+  require(odometry_sigma_fraction >= 0, "odometry_sigma_fraction", odometry_sigma_fraction, "must be >= 0");
+  require(odometry_sigma_m >= 0, "odometry_sigma_m", odometry_sigma_m, "must be >= 0");
+  require(odometry_heading_sigma_rad >= 0, "odometry_heading_sigma_rad", odometry_heading_sigma_rad, "must be >= 0");
 }
 
 ParticleFilter::ParticleFilter(const FingerprintLocalizer& localizer, const OccupancyGrid* walls,
@@ -85,9 +90,20 @@ bool ParticleFilter::MoveIsFree(const Point2d& a, const Point2d& b) const {
 }
 
 std::vector<Point2d> ParticleFilter::Track(const std::vector<Observation>& walk, const std::vector<double>& t_s,
-                                           PfLikelihood kind, Rng rng) const {
+                                           PfLikelihood kind, Rng rng, const std::vector<Point2d>* displacement_m) const {
   if (walk.size() != t_s.size()) {
     throw InputError("<particle filter>", 0, "times", "= " + std::to_string(t_s.size()) + " for " + std::to_string(walk.size()) + " scans");
+  }
+  if (displacement_m) {
+    if (displacement_m->size() != walk.size()) {
+      throw InputError("<particle filter>", 0, "displacements",
+                       "= " + std::to_string(displacement_m->size()) + " for " + std::to_string(walk.size()) + " scans");
+    }
+    for (std::size_t k = 1; k < displacement_m->size(); ++k) {
+      if (!(*displacement_m)[k].allFinite()) {
+        throw InputError("<particle filter>", 0, "displacement_m[" + std::to_string(k) + "]", "is not finite");
+      }
+    }
   }
   for (std::size_t k = 1; k < t_s.size(); ++k) {
     if (!(t_s[k] >= t_s[k - 1])) throw InputError("<particle filter>", 0, "t_s[" + std::to_string(k) + "]", "goes back in time");
@@ -137,7 +153,8 @@ std::vector<Point2d> ParticleFilter::Track(const std::vector<Observation>& walk,
       const Point2d at = points[std::min(g, points.size() - 1)];
       particle[i] = at + Point2d(rng.Normal(0, params_.initial_sigma_m), rng.Normal(0, params_.initial_sigma_m));
       if (!MoveIsFree(at, particle[i])) particle[i] = at;
-      heading[i] = rng.Uniform(-M_PI, M_PI);
+      // Without odometry a walking direction; with it, the odometry's heading error (none yet).
+      heading[i] = displacement_m ? 0.0 : rng.Uniform(-M_PI, M_PI);
     }
   };
   draw_from_scan(0, 0, n);
@@ -153,10 +170,20 @@ std::vector<Point2d> ParticleFilter::Track(const std::vector<Observation>& walk,
     for (std::size_t i = 0; i < n; ++i) {
       bool moved = false;
       for (int attempt = 0; attempt <= params_.max_wall_retries && !moved; ++attempt) {
-        const double h = heading[i] + rng.Normal(0, params_.heading_sigma_rad);
-        const double v = std::max(0.0, rng.Normal(params_.speed_mps, params_.speed_sigma_mps));
-        const Point2d to = particle[i] + v * dt * Point2d(std::cos(h), std::sin(h)) +
-                           Point2d(rng.Normal(0, params_.position_sigma_m), rng.Normal(0, params_.position_sigma_m));
+        double h = 0;
+        Point2d to;
+        if (displacement_m) {
+          // heading[] holds the particle's odometry heading error here.
+          h = heading[i] + rng.Normal(0, params_.odometry_heading_sigma_rad);
+          const Point2d& d = (*displacement_m)[k];
+          const double sigma = params_.odometry_sigma_fraction * d.norm() + params_.odometry_sigma_m;
+          to = particle[i] + Eigen::Rotation2Dd(h) * d + Point2d(rng.Normal(0, sigma), rng.Normal(0, sigma));
+        } else {
+          h = heading[i] + rng.Normal(0, params_.heading_sigma_rad);
+          const double v = std::max(0.0, rng.Normal(params_.speed_mps, params_.speed_sigma_mps));
+          to = particle[i] + v * dt * Point2d(std::cos(h), std::sin(h)) +
+               Point2d(rng.Normal(0, params_.position_sigma_m), rng.Normal(0, params_.position_sigma_m));
+        }
         if (MoveIsFree(particle[i], to)) {
           particle[i] = to;
           heading[i] = h;

@@ -30,6 +30,13 @@ struct AuthorsComparisonRequest {
   /// abnormal-recovered and sojourn databases); the particle filter's walking speed is the test
   /// walk's (the authors' robot drove at about 0.45 m/s, standing in between).
   double walk_speed_mps = 0.45;
+  /// The particle filter follows the test walk's logged displacements between scans (the
+  /// robot's odometry, which the authors' particle_fusion fuses) instead of the walking model.
+  bool pf_odometry = false;
+  /// The survey's readings were measured this long before their time stamps (the authors' phone
+  /// delivers a scan about 5 s late): each takes the log's own pose at t - latency for recovery
+  /// and the maps. The test walk keeps its logged poses, the truth the authors scored against.
+  double pose_latency_s = 0.0;
 };
 
 /// \throws IoError, InputError naming the file and field. The result's "map_values" holds both

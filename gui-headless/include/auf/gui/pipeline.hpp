@@ -64,6 +64,9 @@ struct ImportRequest {
   /// The particle filter's walking speed for the test walks (spread: the same, from standing to
   /// twice it); 0 keeps the pedestrian default (1.2 +- 0.4 m/s). A robot's walk: about 0.45.
   double walk_speed_mps = 0.0;
+  /// The particle filter follows the test logs' own displacements between scans (a robot's
+  /// logged poses, standing in for its odometry) instead of a walking model.
+  bool pf_odometry = false;
   CleaningParams cleaning;
   PairingParams pairing;
 };

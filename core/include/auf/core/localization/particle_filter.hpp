@@ -2,7 +2,8 @@
 /// \file
 /// A particle filter over a walk's scans (AuF §VI-D: Bayes and KNN, each refined by a particle
 /// filter). Motion: a pedestrian at speed_mps (Gaussian spread) whose heading drifts by
-/// heading_sigma_rad per step; a move that would cross a cell that is not free in the walls map
+/// heading_sigma_rad per step, or, given displacements between scans (odometry), those moves
+/// with a drifting heading error and proportional noise; a move that would cross a cell that is not free in the walls map
 /// is redrawn (max_wall_retries), then the particle dies (all dead: they all stay). Likelihood at a particle: the
 /// fingerprint likelihood of its nearest grid point (within lookup_radius_m; farther particles
 /// take the scan's worst value), Bayes' log-likelihood or the KNN distance as
@@ -39,6 +40,13 @@ struct ParticleFilterParams {
   /// Share of the particles redrawn from each scan's own posterior over the grid points after
   /// resampling (augmented MCL), so that a filter locked on a wrong mode can recover.
   double injection_fraction = 0.05;
+  /// With odometry (Track's displacements): each step moves a particle by the measured
+  /// displacement, rotated by the particle's own heading error (a random walk of
+  /// odometry_heading_sigma_rad per step, as a gyro or wheel odometry drifts), plus Gaussian
+  /// noise of odometry_sigma_fraction of the step's length and odometry_sigma_m.
+  double odometry_sigma_fraction = 0.1;
+  double odometry_sigma_m = 0.1;
+  double odometry_heading_sigma_rad = 0.03;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
 
@@ -47,10 +55,13 @@ class ParticleFilter {
   /// `walls` may be null or empty (no constraint). \throws ConfigError for bad params.
   ParticleFilter(const FingerprintLocalizer& localizer, const OccupancyGrid* walls, const ParticleFilterParams& params);
 
-  /// Tracks one walk: observations in time order at times t_s (seconds, non-decreasing).
-  /// \throws InputError when the sizes differ or a time goes back.
+  /// Tracks one walk: observations in time order at times t_s (seconds, non-decreasing). With
+  /// `displacement_m` (one per scan, the first ignored: the move since the previous scan, in the
+  /// map frame, from a robot's odometry or a phone's step counting), particles follow it instead
+  /// of the pedestrian model. \throws InputError when the sizes differ, a time goes back or a
+  /// displacement is not finite.
   std::vector<Point2d> Track(const std::vector<Observation>& walk, const std::vector<double>& t_s, PfLikelihood kind,
-                             Rng rng) const;
+                             Rng rng, const std::vector<Point2d>* displacement_m = nullptr) const;
 
  private:
   bool MoveIsFree(const Point2d& a, const Point2d& b) const;
