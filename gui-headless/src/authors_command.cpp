@@ -237,6 +237,9 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
                    {"per_ap", per_ap}}},
           {"map_values", {{"auf", auf_values}, {"authors", authors_values}}},
           {"localization", localization},
+          {"particle_filter", {{"motion", request.pf_odometry ? "odometry" : "walking"},
+                               {"walk_speed_mps", request.walk_speed_mps},
+                               {"survey_pose_latency_s", request.pose_latency_s}}},
           {"localization_errors", localization_errors}};
 }
 

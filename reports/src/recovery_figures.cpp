@@ -223,11 +223,21 @@ void AddAuthorsFigures(const RunFolder& run, FigureSink& sink) {
       }
     }
   }
+  // How auf's filter moved its particles (the same for every site of one run).
+  std::string motion = "a walking model";
+  double latency_s = 0;
+  for (const nlohmann::json& site : sites) {
+    if (!site.contains("particle_filter")) continue;
+    if (site["particle_filter"].value("motion", "") == "odometry") motion = "the test walk's logged displacements (the robot's odometry)";
+    latency_s = site["particle_filter"].value("survey_pose_latency_s", 0.0);
+  }
   loc << "</tbody></table><p class=\"tablecaption\"><b>fig-table-authors-localization.</b> The authors' test walk "
       << "(test/survey0.csv) localized by auf on the GP maps of each database, beside the authors' own results for the "
       << "same database (local_result/pure_wifi without, particle_fusion with their particle filter, error = hypot(dx, dy)). "
-      << "auf's filter has WiFi and a walking model only; the authors' recover1 includes their resurvey, which auf's "
-      << "abnormal_recovered (GP predictions, no resurvey possible here) stands beside.</p></div>\n";
+      << "auf's filter has WiFi and " << motion;
+  if (latency_s != 0) loc << "; the survey's readings were placed " << number(latency_s, 1) << " s before their time stamps";
+  loc << ". The authors' recover1 includes their resurvey, which auf's abnormal_recovered (GP predictions, no resurvey "
+      << "possible here) stands beside.</p></div>\n";
   if (any_localization) sink.AddHtml("table-authors-localization", loc.str());
   if (!panels.empty()) {
     sink.Add("authors-map", panels, "Points on the dashed line agree; both maps are floored at -90 dBm as the authors' are.");
