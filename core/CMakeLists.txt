@@ -15,7 +15,6 @@ auf_set_warnings(auf_core_types)
 
 # auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
 add_library(auf_core
-  src/gp/allocator.cpp
   src/gp/gaussian_process.cpp
   src/gp/lapack.cpp
   src/localization/fingerprint_localizer.cpp
@@ -40,6 +39,7 @@ add_library(auf_core
   src/io/text_table.cpp
   src/io/yaml_fields.cpp
   src/logging.cpp
+  src/process.cpp
   src/scenario.cpp
   src/statistics.cpp
   src/store/metrics.cpp

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "auf/core/error.hpp"
-#include "auf/core/gp/allocator.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/logging.hpp"
+#include "auf/core/process.hpp"
 #include "auf/core/version.hpp"
 #include "auf/gui/authors_command.hpp"
 #include "auf/gui/image_diff_command.hpp"
@@ -38,7 +38,7 @@ void PrintFinished(const std::filesystem::path& run) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  auf::gp::KeepLargeBuffersOnHeap();
+  auf::KeepLargeBuffersOnHeap();
   CLI::App app{"auf: autonomous WiFi fingerprinting workbench (AuF, Dai, He and Zhang)", "auf"};
   app.set_version_flag("--version", std::string("auf ") + auf::kVersion + " (" + auf::kGitDescribe + ")");
   app.require_subcommand(1);

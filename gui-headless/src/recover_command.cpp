@@ -3,11 +3,10 @@
 #include <chrono>
 #include <cmath>
 
-#include <sys/resource.h>
-
 #include "auf/core/error.hpp"
 #include "auf/core/io/atomic_file.hpp"
 #include "auf/core/io/peer_csv.hpp"
+#include "auf/core/process.hpp"
 
 namespace auf::gui {
 
@@ -92,13 +91,6 @@ nlohmann::json Quality(const PeerScans& scans, const recovery::SignalRecoveryRes
           {"b_detection_measured_cells", measured.Json()},
           {"c_abnormal_recovery", abnormal_recovered.Json()},
           {"d_map", map}};
-}
-
-// The process's peak resident set so far (getrusage: kilobytes on Linux).
-double PeakResidentMegabytes() {
-  rusage usage{};
-  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
 }  // namespace

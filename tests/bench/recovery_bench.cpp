@@ -9,11 +9,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include <sys/resource.h>
-
 #include <cmath>
 
-#include "auf/core/gp/allocator.hpp"
+#include "auf/core/process.hpp"
 #include "auf/core/recovery/signal_recovery.hpp"
 #include "auf/core/rng.hpp"
 
@@ -87,11 +85,6 @@ recovery::SignalRecoveryInput Floor(int tiles) {
   return input;
 }
 
-double PeakResidentMegabytes() {
-  rusage usage{};
-  return getrusage(RUSAGE_SELF, &usage) == 0 ? static_cast<double>(usage.ru_maxrss) / 1024.0 : 0.0;
-}
-
 void BM_RecoverSignals(benchmark::State& state) {
   const int tiles = static_cast<int>(state.range(0));
   const recovery::SignalRecoveryInput input = Floor(tiles);
@@ -115,7 +108,7 @@ void BM_RecoverSignals(benchmark::State& state) {
   state.counters["s_per_tile"] = total / tiles;
   state.counters["fitted_tasks"] = fitted;
   state.counters["ms_per_fitted_task"] = fitted > 0 ? 1e3 * (times.detect_s + times.map_s) / fitted : 0.0;
-  state.counters["peak_rss_mb"] = PeakResidentMegabytes();
+  state.counters["peak_rss_mb"] = auf::PeakResidentMegabytes();
 }
 BENCHMARK(BM_RecoverSignals)
     ->ArgNames({"tiles", "threads"})
@@ -130,7 +123,7 @@ BENCHMARK(BM_RecoverSignals)
 }  // namespace
 
 int main(int argc, char** argv) {
-  auf::gp::KeepLargeBuffersOnHeap();
+  auf::KeepLargeBuffersOnHeap();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -4,12 +4,12 @@
 // `build/tests/auf_bench_segmentation` (one thread; peak memory is printed as max_rss_mb).
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 
 #include <filesystem>
 
 #include "auf/core/io/map_io.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
+#include "auf/core/process.hpp"
 #include "auf/core/rng.hpp"
 #include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/robot/segmentation/free_space.hpp"
@@ -30,12 +30,6 @@ auf::OccupancyGrid ReadIpaMap(const std::string& name) {
   return auf::ReadMapImage(metadata);
 }
 
-double MaxRssMb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;
-}
-
 void BM_Segmentation(benchmark::State& state, const std::string& name) {
   if (!fs::exists(kMaps / (name + ".png"))) {
     state.SkipWithError("../shared/data/maps is absent");
@@ -46,7 +40,7 @@ void BM_Segmentation(benchmark::State& state, const std::string& name) {
   for (auto _ : state) regions = auf::robot::SegmentMap(map).region_count;
   state.counters["regions"] = regions;
   state.counters["megapixels"] = static_cast<double>(map.cells().size()) / 1e6;
-  state.counters["max_rss_mb"] = MaxRssMb();
+  state.counters["max_rss_mb"] = auf::PeakResidentMegabytes();
 }
 
 void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
@@ -56,7 +50,7 @@ void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
   }
   const auf::OccupancyGrid map = ReadIpaMap(name);
   for (auto _ : state) benchmark::DoNotOptimize(auf::robot::ComputeFreeSpaceImage(map));
-  state.counters["max_rss_mb"] = MaxRssMb();
+  state.counters["max_rss_mb"] = auf::PeakResidentMegabytes();
 }
 
 // Discovery of a default floor: wall time of the simulation, and the quality figures the issue
