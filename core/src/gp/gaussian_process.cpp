@@ -163,7 +163,7 @@ class Objective {
   int evaluations = 0;
 
  private:
-  std::deque<LikelihoodWorkspace> blocks_;  // a deque: the workspaces hold references to their data
+  std::deque<LikelihoodWorkspace> blocks_;  // a deque: growing it never moves the n x n workspaces
 };
 
 }  // namespace
