@@ -91,10 +91,7 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
   // The scans keep their order, so they still match the authors' files one for one.
   std::vector<Scan> located = survey.scans;
   if (request.pose_latency_s != 0.0) {
-    std::vector<TimedPose> trajectory;
-    for (const Scan& s : survey.scans) {
-      if (trajectory.empty() || s.t_s > trajectory.back().t_s) trajectory.push_back({s.t_s, s.pose_in_map});
-    }
+    const std::vector<TimedPose> trajectory = OwnTrajectory(survey.scans);
     for (Scan& s : located) {
       const double at = std::clamp(s.t_s - request.pose_latency_s, trajectory.front().t_s, trajectory.back().t_s);
       s.pose_in_map = InterpolatePose(trajectory, at).value_or(s.pose_in_map);

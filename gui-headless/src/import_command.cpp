@@ -113,13 +113,7 @@ ImportedLogs ReadImport(const ImportRequest& request) {
     if (survey.scans.empty()) throw InputError(request.poses.string(), 0, "t", "no scan lies within the trajectory's time span");
   } else if (request.pose_latency_s != 0.0) {
     // No trajectory file: each log's own poses are its trajectory, re-timed by the latency.
-    auto retime = [&](ScanLog* log) {
-      std::vector<TimedPose> trajectory;
-      for (const Scan& scan : log->scans) {
-        if (trajectory.empty() || scan.t_s > trajectory.back().t_s) trajectory.push_back({scan.t_s, scan.pose_in_map});
-      }
-      JoinPoses(log, trajectory, request.pose_latency_s, policy);
-    };
+    auto retime = [&](ScanLog* log) { JoinPoses(log, OwnTrajectory(log->scans), request.pose_latency_s, policy); };
     retime(&survey);
     for (auto& [label, log] : tests) retime(&log);
     if (survey.scans.empty()) throw ConfigError("--pose-latency: no scan is left within the log's own time span");

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -72,29 +73,49 @@ TEST(GaussianProcess, CompositeLikelihoodRecoversTheHyperparameters) {
   Rng rng(8);
   const Hyperparameters truth{6.0, 3.0, 2.0};
   const Sample s = DrawFromGp(600, 30, truth, -60, rng);
-  for (const CompositeBlocks blocks : {CompositeBlocks::kSpatial, CompositeBlocks::kInterleaved}) {
+  for (const CompositeBlocks kind : {CompositeBlocks::kSpatial, CompositeBlocks::kInterleaved}) {
+    SCOPED_TRACE(kind == CompositeBlocks::kSpatial ? "spatial" : "interleaved");
+    // Six blocks of 100 that partition the readings; spatial ones each cover about a sixth of
+    // the 30 x 30 m square, interleaved ones all of it.
+    const std::vector<std::vector<std::size_t>> blocks = CompositeBlockIndices(s.x, 100, kind);
+    ASSERT_EQ(blocks.size(), 6u);
+    std::vector<int> seen(s.x.size(), 0);
+    for (const std::vector<std::size_t>& block : blocks) {
+      EXPECT_EQ(block.size(), 100u);
+      Point2d lo = s.x[block.front()], hi = lo;
+      for (const std::size_t i : block) {
+        ++seen[i];
+        lo = lo.cwiseMin(s.x[i]);
+        hi = hi.cwiseMax(s.x[i]);
+      }
+      const double area_share = (hi - lo).prod() / (30.0 * 30.0);
+      if (kind == CompositeBlocks::kSpatial) {
+        EXPECT_LT(area_share, 0.25);
+      } else {
+        EXPECT_GT(area_share, 0.8);
+      }
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(s.x.size()));
+
     FitParams composite;
     composite.max_fit_points = 100;
-    composite.composite_blocks = blocks;
+    composite.composite_blocks = kind;
     const HyperparameterFit fit = FitHyperparameters(s.x, s.y, composite);
     EXPECT_NEAR(fit.hyperparameters.length_scale_m, truth.length_scale_m, 0.25 * truth.length_scale_m);
     EXPECT_NEAR(fit.hyperparameters.noise_sigma_db, truth.noise_sigma_db, 0.2 * truth.noise_sigma_db);
     EXPECT_NEAR(fit.hyperparameters.signal_sigma_db, truth.signal_sigma_db, 0.4 * truth.signal_sigma_db);
-    if (blocks != CompositeBlocks::kInterleaved) continue;
-    // The summed likelihood at the optimum is the blocks' own: six blocks of 100, reading i in
-    // block i mod 6.
+    // The summed likelihood at the optimum is the blocks' own.
     const Eigen::Vector3d theta(std::log(fit.hyperparameters.signal_sigma_db), std::log(fit.hyperparameters.length_scale_m),
                                 std::log(fit.hyperparameters.noise_sigma_db));
     double sum = 0;
-    for (std::size_t b = 0; b < 6; ++b) {
+    for (const std::vector<std::size_t>& block : blocks) {
       std::vector<Point2d> x;
-      std::vector<double> r;
-      for (std::size_t i = b; i < s.x.size(); i += 6) {
+      Eigen::VectorXd r(static_cast<Eigen::Index>(block.size()));
+      for (const std::size_t i : block) {
+        r(static_cast<Eigen::Index>(x.size())) = s.y(static_cast<Eigen::Index>(i)) - s.y.mean();
         x.push_back(s.x[i]);
-        r.push_back(s.y(static_cast<Eigen::Index>(i)) - s.y.mean());
       }
-      sum += LogMarginalLikelihood(x, Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())),
-                                   theta, nullptr);
+      sum += LogMarginalLikelihood(x, r, theta, nullptr);
     }
     EXPECT_NEAR(fit.summary.log_marginal_likelihood, sum, 1e-6 * std::abs(sum));
   }

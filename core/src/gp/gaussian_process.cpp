@@ -211,13 +211,9 @@ void GaussianProcess::Factorise() {
                                      0.5 * static_cast<double>(residual_.size()) * std::log(2 * M_PI);
 }
 
-namespace {
-
-// Blocks of at most `m` readings for the composite likelihood, B = ceil(n / m) of them.
-// Interleaved: reading i into block i mod B. Spatial: the readings are split recursively across
-// the longer side of their bounding box, in proportion to the blocks each side is to hold (ties
-// by index, so the split is deterministic), down to one block per part.
-std::vector<std::vector<std::size_t>> Blocks(const std::vector<Point2d>& x, std::size_t m, CompositeBlocks kind) {
+std::vector<std::vector<std::size_t>> CompositeBlockIndices(const std::vector<Point2d>& x, std::size_t m,
+                                                            CompositeBlocks kind) {
+  AUF_CHECK(m > 0) << "composite blocks of 0 readings";
   const std::size_t n = x.size();
   const std::size_t count = (n + m - 1) / m;
   std::vector<std::vector<std::size_t>> blocks;
@@ -256,8 +252,6 @@ std::vector<std::vector<std::size_t>> Blocks(const std::vector<Point2d>& x, std:
   }
   return blocks;
 }
-
-}  // namespace
 
 HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
   params.Validate();
@@ -306,23 +300,20 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
     blocks.emplace_back(n);
     std::iota(blocks.back().begin(), blocks.back().end(), std::size_t{0});
   } else if (params.composite_likelihood) {
-    blocks = Blocks(x_m, m, params.composite_blocks);
+    blocks = CompositeBlockIndices(x_m, m, params.composite_blocks);
   } else {
     blocks.emplace_back();
     const std::size_t stride = (n + m - 1) / m;
     for (std::size_t i = 0; i < n; i += stride) blocks.back().push_back(i);
   }
   std::vector<std::vector<Point2d>> fit_x(blocks.size());
-  std::vector<std::vector<double>> fit_values(blocks.size());
+  std::vector<Eigen::VectorXd> fit_r(blocks.size());
   for (std::size_t b = 0; b < blocks.size(); ++b) {
+    fit_r[b].resize(static_cast<Eigen::Index>(blocks[b].size()));
     for (const std::size_t i : blocks[b]) {
+      fit_r[b](static_cast<Eigen::Index>(fit_x[b].size())) = residual(static_cast<Eigen::Index>(i));
       fit_x[b].push_back(x_m[i]);
-      fit_values[b].push_back(residual(static_cast<Eigen::Index>(i)));
     }
-  }
-  std::vector<Eigen::VectorXd> fit_r;
-  for (const std::vector<double>& values : fit_values) {
-    fit_r.push_back(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   }
   Objective objective(fit_x, fit_r);
   FitSummary summary;

@@ -701,6 +701,14 @@ std::vector<TimedPose> ParseTrajectory(std::string text, const std::string& labe
   return poses;
 }
 
+std::vector<TimedPose> OwnTrajectory(const std::vector<Scan>& scans) {
+  std::vector<TimedPose> trajectory;
+  for (const Scan& scan : scans) {
+    if (trajectory.empty() || scan.t_s > trajectory.back().t_s) trajectory.push_back({scan.t_s, scan.pose_in_map});
+  }
+  return trajectory;
+}
+
 std::optional<Pose2d> InterpolatePose(const std::vector<TimedPose>& trajectory, double t_s) {
   if (trajectory.empty() || t_s < trajectory.front().t_s || t_s > trajectory.back().t_s)
     return std::nullopt;

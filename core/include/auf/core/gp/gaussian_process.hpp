@@ -78,6 +78,13 @@ struct MeanModel {
 /// The mean function by least squares (all readings at one distance: the constant mean).
 MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params);
 
+/// The composite likelihood's blocks of at most `m` readings (indices into `x_m`, ascending in
+/// each block), B = ceil(n / m) of them. kInterleaved: reading i into block i mod B. kSpatial:
+/// the readings are split recursively across the longer side of their bounding box, in
+/// proportion to the blocks each side is to hold (ties by index: deterministic). \pre m > 0.
+std::vector<std::vector<std::size_t>> CompositeBlockIndices(const std::vector<Point2d>& x_m, std::size_t m,
+                                                            CompositeBlocks kind);
+
 /// The kernel matrix k(x_i, x_j) plus sigma_n^2 on the diagonal.
 Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparameters& hyper);
 

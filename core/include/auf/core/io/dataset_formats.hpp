@@ -102,6 +102,9 @@ std::vector<TimedPose> ParseTrajectory(std::string text, const std::string& labe
                                        const ImportPolicy& policy = {});
 std::vector<TimedPose> ReadTrajectory(const std::filesystem::path& path, TrajectoryFormat format,
                                       const ImportPolicy& policy = {});
+/// A log's own poses as a trajectory: the first pose at each distinct time, in time order.
+/// \pre `scans` sorted by time.
+std::vector<TimedPose> OwnTrajectory(const std::vector<Scan>& scans);
 /// The pose at `t_s`: linear in position, shortest arc in yaw; nullopt outside the trajectory's
 /// time span. \pre `trajectory` sorted by time.
 std::optional<Pose2d> InterpolatePose(const std::vector<TimedPose>& trajectory, double t_s);
