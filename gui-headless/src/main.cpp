@@ -59,7 +59,11 @@ int main(int argc, char** argv) {
       "the baseline survey, and the maintenance days";
   const char* days_help = "With --recovery: the maintenance re-surveys after day 0 (comma-separated days, or 'none')";
   std::vector<std::string> maintenance_days;
+  const char* discovery_help =
+      "Also explore each generated floor with the simulated laser and score the built map against the floor "
+      "(discovery.* metrics, laser map panels in fig-map-raw)";
   demo->add_flag("--recovery", run_stages.recovery, recovery_help);
+  demo->add_flag("--discovery", run_stages.discovery, discovery_help);
   demo->add_option("--maintenance-days", maintenance_days, days_help)->delimiter(',')->default_str("3,6,9,12");
   demo->add_flag("--print-scenario", print_scenario,
                  "Print the default scenario YAML (a starting point for `auf run`) and exit");
@@ -72,6 +76,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_out, "Run folder to write (replaced atomically)")->required();
   run->add_option("--seed", run_seed, "Override the scenario seed");
   run->add_flag("--recovery", run_stages.recovery, recovery_help);
+  run->add_flag("--discovery", run_stages.discovery, discovery_help);
   run->add_option("--maintenance-days", maintenance_days, days_help)->delimiter(',')->default_str("3,6,9,12");
 
   // auf import

@@ -22,6 +22,7 @@
 #include "auf/core/io/coverage_path_json.hpp"
 #include "auf/robot/coverage/coverage_planner.hpp"
 #include "auf/robot/inflation/inflation.hpp"
+#include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/robot/motion/motion.hpp"
 #include "auf/robot/motion/survey_execution.hpp"
 #include "auf/robot/radio/studies.hpp"
@@ -102,6 +103,33 @@ FloorInitialization SegmentFloor(RunWriter& writer, Metrics& metrics, const std:
   metrics.Set("compute." + name + ".segmentation_s", seconds);
   writer.RecordTiming("segmentation." + name, seconds);
   return {inflated, result.regions};
+}
+
+/// Laser map discovery of a generated floor (paper Fig. 2a): frontier exploration from the first
+/// corridor or square with scan-to-map matching, scored against the floor's raster. Writes
+/// floors/NAME_discovered.yaml/.pgm and the discovery.* metrics. The discovered grid does not
+/// feed the segmentation (its walls are not yet right enough; see the metrics).
+void DiscoverFloor(RunWriter& writer, Metrics& metrics, const Floor& floor, Rng rng) {
+  Stopwatch watch;
+  const robot::DiscoveryParams params;
+  const robot::DiscoveryResult result =
+      robot::DiscoverMap(floor.map, Pose2d{robot::ExplorationStart(floor.plan), 0.0}, params, rng);
+  const std::string& name = floor.plan.name;
+  WriteRosMap(result.map, writer.staging_dir() / "floors" / (name + "_discovered.yaml"));
+  const std::string prefix = "discovery." + name;
+  metrics.Set(prefix + ".free_cell_accuracy", result.agreement.free_cell_accuracy);
+  metrics.Set(prefix + ".wall_cell_accuracy", result.agreement.wall_cell_accuracy);
+  metrics.Set(prefix + ".time_min", result.time_s / 60.0);
+  metrics.Set(prefix + ".path_m", result.path_length_m);
+  metrics.Set(prefix + ".pose_error_mean_m", result.pose_error_mean_m);
+  metrics.Set(prefix + ".pose_error_max_m", result.pose_error_max_m);
+  metrics.Set(prefix + ".odometry_error_final_m", result.odometry_error_final_m);
+  metrics.Set(prefix + ".scans", result.scans_mapped);
+  metrics.Set(prefix + ".matches_accepted", result.matches_accepted);
+  metrics.Set(prefix + ".complete", result.complete ? 1.0 : 0.0);
+  const double seconds = watch.Seconds();
+  metrics.Set("compute." + name + ".discovery_s", seconds);
+  writer.RecordTiming("discovery." + name, seconds);
 }
 
 /// The survey plan of a segmented floor (paper Fig. 2 g-h): floors/NAME_plan.json and the plan.*
@@ -290,6 +318,10 @@ fs::path RunScenario(const ScenarioParams& params, const fs::path& out_dir,
     metrics.Set(prefix + ".aps", static_cast<double>(aps.size()));
     metrics.Set(prefix + ".dual_band_aps", static_cast<double>(dual));
     StoreFloor(writer, spec.name, map, aps);
+    if (stages.discovery && spec.layout != FloorLayout::kMap) {
+      hooks.Report("map discovery " + spec.name, (static_cast<double>(i) + 0.25) / params.floors.size());
+      DiscoverFloor(writer, metrics, generated.back(), floor_rng.Fork("discovery"));
+    }
     const FloorInitialization initialization = SegmentFloor(writer, metrics, spec.name, map);
     SurveyTimeEnergy(metrics, spec.name, PlanFloor(writer, metrics, spec.name, initialization));
     if (stages.recovery && spec.layout != FloorLayout::kMap) {

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <set>
 
 #include "auf/core/error.hpp"
@@ -60,6 +62,18 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
     const fs::path dir = run.dir / "floors";
     const std::string& name = floor.name;
     raw.push_back({name + " occupancy grid", "map-raw-" + name, MapOnly(name + ": occupancy grid", floor.map), std::nullopt});
+    if (fs::exists(dir / (name + "_discovered.yaml"))) {
+      const OccupancyGrid discovered = ReadRosMap(dir / (name + "_discovered.yaml"));
+      const auto free_right = run.metrics.Get("discovery." + name + ".free_cell_accuracy");
+      const auto walls_right = run.metrics.Get("discovery." + name + ".wall_cell_accuracy");
+      std::ostringstream title;
+      title << name << " laser map";
+      if (free_right && walls_right) {
+        title << std::fixed << std::setprecision(1) << ": free " << 100 * *free_right << " %, walls "
+              << 100 * *walls_right << " % right";
+      }
+      raw.push_back({name + " laser map", "map-discovered-" + name, MapOnly(title.str(), discovered), std::nullopt});
+    }
     if (!fs::exists(dir / (name + "_inflated.yaml"))) continue;
     const OccupancyGrid reduced = ReadRosMap(dir / (name + "_inflated.yaml"));
     inflated.push_back({name + " inflated", "map-inflated-" + name,
@@ -101,8 +115,10 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
   }
   sink.Add("map-raw", raw,
            run.manifest.value("job", "") == "scenario"
-               ? "Simulated floors: the ground-truth raster (laser map discovery is measured separately, see the metrics "
-                 "discovery.*, and does not feed this run yet)."
+               ? (run.metrics.Get("discovery." + (floors.empty() ? std::string() : floors.front().name) + ".free_cell_accuracy")
+                      ? "Simulated floors: the ground-truth raster, and the grid the robot built by frontier exploration "
+                        "with scan-to-map matching (walls right = within one cell; the segmentation uses the raster)."
+                      : "Simulated floors: the ground-truth raster (laser map discovery runs with --discovery).")
                : "");
   sink.Add("map-inflated", inflated);
   sink.Add("free-space", free_space);

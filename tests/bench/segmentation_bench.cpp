@@ -60,13 +60,7 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   const int index = static_cast<int>(state.range(0));
   auf::Rng floor_rng(scenario.seed);
   const auf::Floor floor = auf::robot::GenerateFloor(scenario.floors[static_cast<std::size_t>(index)], index, floor_rng);
-  auf::Point2d start = auf::Point2d::Zero();
-  for (const auf::Room& room : floor.plan.rooms) {
-    if (room.kind == "corridor" || room.kind == "square") {
-      start = (room.min_m + room.max_m) / 2;
-      break;
-    }
-  }
+  const auf::Point2d start = auf::robot::ExplorationStart(floor.plan);
   auf::robot::DiscoveryResult result;
   for (auto _ : state) {
     auf::Rng rng(7);

@@ -18,6 +18,7 @@
 #include "auf/core/io/scenario_yaml.hpp"
 #include "auf/core/store/run_store.hpp"
 #include "auf/gui/pipeline.hpp"
+#include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/render/image.hpp"
 #include "auf/robot/segmentation/maoris.hpp"
 #include "cli_runner.hpp"
@@ -568,6 +569,46 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
   plain.radio_study = false;
   RunScenario(ParseScenarioYaml(kSmallScenario, "small.yaml"), dir / "plain", {}, {}, plain);
   EXPECT_FALSE(RunFolder(dir / "plain").metrics.Get("recovery.A.survey_scans"));
+}
+
+TEST(Pipeline, DiscoveryStageScoresTheLaserMapAndDrawsIt) {
+  // One small floor: discovery explores it with the simulated laser and scores the built grid.
+  constexpr const char* kOneFloor = R"(name: one
+seed: 3
+floors:
+  - name: C
+    layout: corridors
+    width_m: 32
+    height_m: 36
+    resolution_m: 0.1
+    access_points: 3
+)";
+  TempDir dir;
+  ScenarioStages stages;
+  stages.radio_study = false;
+  stages.discovery = true;
+  RunScenario(ParseScenarioYaml(kOneFloor, "one.yaml"), dir / "run", {}, {}, stages);
+  const RunFolder run(dir / "run");
+  const OccupancyGrid truth = ReadRosMap(dir / "run" / "floors" / "C.yaml");
+  const OccupancyGrid discovered = ReadRosMap(dir / "run" / "floors" / "C_discovered.yaml");
+  // The stored metrics are the stored map's agreement with the floor.
+  const robot::MapAgreement agreement = robot::CompareMaps(discovered, truth);
+  EXPECT_DOUBLE_EQ(*run.metrics.Get("discovery.C.free_cell_accuracy"), agreement.free_cell_accuracy);
+  EXPECT_DOUBLE_EQ(*run.metrics.Get("discovery.C.wall_cell_accuracy"), agreement.wall_cell_accuracy);
+  EXPECT_GT(agreement.free_cell_accuracy, 0.9);
+  EXPECT_GT(agreement.wall_cell_accuracy, 0.8);
+  EXPECT_EQ(run.metrics.Get("discovery.C.complete"), 1.0);
+  EXPECT_GT(*run.metrics.Get("discovery.C.path_m"), 20.0);
+  EXPECT_GT(*run.metrics.Get("discovery.C.time_min") * 60 * 0.5, *run.metrics.Get("discovery.C.path_m") * 0.9);
+  EXPECT_TRUE(fs::exists(dir / "run" / "figures" / "map-discovered-C.png"));
+  const std::string html = ReadText(dir / "run" / "report.html");
+  EXPECT_NE(html.find("the grid the robot built by frontier exploration"), std::string::npos);
+  // Off by default.
+  ScenarioStages plain;
+  plain.radio_study = false;
+  RunScenario(ParseScenarioYaml(kOneFloor, "one.yaml"), dir / "plain", {}, {}, plain);
+  EXPECT_FALSE(RunFolder(dir / "plain").metrics.Get("discovery.C.free_cell_accuracy"));
+  EXPECT_FALSE(fs::exists(dir / "plain" / "floors" / "C_discovered.yaml"));
 }
 
 }  // namespace

@@ -140,23 +140,63 @@ TEST(ScanMatcher, MatchesAThinWallOnTheFaceItSees) {
   EXPECT_LT((match.pose.position_m - at.position_m).norm(), 0.005);
 }
 
-TEST(ScanMatcher, RejectsCorrectionsBeyondTheGateAndBadParams) {
+TEST(ScanMatcher, FindsAHeadingErrorBeyondGaussNewtonsBasin) {
+  // After a turn in place the odometry's heading can be off by 0.065 rad: the far end points then
+  // miss their walls by more than outlier_m and Gauss-Newton alone is lost.
+  const OccupancyGrid truth = Hall();
+  const LaserParams laser;
+  Rng rng(9);
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(2.0, 3.0), 0.0}, Pose2d{Point2d(2.5, 2.0), 1.0}}, laser, rng);
+  const Pose2d at{Point2d(3.0, 2.5), 0.4};
+  const std::vector<Point2d> points = EndPoints(SimulateLaserScan(truth, at, laser, rng), laser);
+  // In this small hall Gauss-Newton's basin is wider than on a floor (the walls are near), so
+  // the error and the search are scaled up together.
+  const Pose2d guess{at.position_m + Point2d(0.01, -0.01), at.yaw_rad + 0.22};
+  ScanMatchParams wide;
+  wide.max_correction_rad = 0.3;
+  wide.search_yaw_rad = 0.25;
+  const ScanMatch searched = MatchScan(walls, points, guess, wide);
+  ASSERT_TRUE(searched.accepted);
+  EXPECT_LT((searched.pose.position_m - at.position_m).norm(), 0.01);
+  EXPECT_LT(std::abs(WrapAngle(searched.pose.yaw_rad - at.yaw_rad)), 0.002);
+  ScanMatchParams no_search = wide;
+  no_search.search_yaw_rad = 0;
+  const ScanMatch plain = MatchScan(walls, points, guess, no_search);
+  EXPECT_TRUE(!plain.accepted || std::abs(WrapAngle(plain.pose.yaw_rad - at.yaw_rad)) > 0.01)
+      << "Gauss-Newton alone found the heading: the test no longer shows what the search is for";
+}
+
+TEST(ScanMatcher, TakesLargeCorrectionsOnlyFromClearMatches) {
   const OccupancyGrid truth = Hall();
   const LaserParams laser;
   Rng rng(7);
   const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(2.0, 3.0), 0.0}}, laser, rng);
   const Pose2d at{Point2d(2.2, 3.1), 0.1};
   const Pose2d guess{at.position_m + Point2d(0.08, 0.0), at.yaw_rad};
+  const std::vector<Point2d> points = EndPoints(SimulateLaserScan(truth, at, laser, rng), laser);
   ScanMatchParams tight;
   tight.max_correction_m = 0.02;
-  const ScanMatch match = MatchScan(walls, EndPoints(SimulateLaserScan(truth, at, laser, rng), laser), guess, tight);
-  EXPECT_FALSE(match.accepted);
-  EXPECT_EQ(match.pose.position_m, guess.position_m);
+  // A clear match (a return to mapped space after drift) may correct beyond the small gate...
+  const ScanMatch clear = MatchScan(walls, points, guess, tight);
+  ASSERT_TRUE(clear.accepted);
+  EXPECT_LT((clear.pose.position_m - at.position_m).norm(), 0.01);
+  // ...a less than clear one may not, and neither may any beyond relocalize_max_m.
+  ScanMatchParams strict = tight;
+  strict.relocalize_rms_m = clear.rms_m / 2;
+  const ScanMatch unclear = MatchScan(walls, points, guess, strict);
+  EXPECT_FALSE(unclear.accepted);
+  EXPECT_EQ(unclear.pose.position_m, guess.position_m);
+  ScanMatchParams short_reach = tight;
+  short_reach.relocalize_max_m = 0.05;
+  EXPECT_FALSE(MatchScan(walls, points, guess, short_reach).accepted);
   // No map, no match.
   const WallMap empty(Point2d(0, 0), Point2d(1, 1));
   EXPECT_FALSE(MatchScan(empty, {Point2d(1, 0)}, guess, ScanMatchParams{}).accepted);
   ScanMatchParams bad;
   bad.huber_m = 0;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+  bad = ScanMatchParams{};
+  bad.relocalize_inlier_fraction = 1.5;
   EXPECT_THROW(bad.Validate(), ConfigError);
 }
 

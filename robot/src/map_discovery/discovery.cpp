@@ -33,7 +33,9 @@ void DiscoveryParams::Validate() const {
   require(robot_radius_m >= 0 && clearance_margin_m >= 0, "robot_radius_m", robot_radius_m, "must be >= 0");
   require(planning_cell_m > 0 && planning_cell_m <= 1, "planning_cell_m", planning_cell_m, "must be in (0, 1]");
   require(min_frontier_m >= 0, "min_frontier_m", min_frontier_m, "must be >= 0");
+  require(frontier_visited_radius_m >= 0, "frontier_visited_radius_m", frontier_visited_radius_m, "must be >= 0");
   require(replan_every_m > 0, "replan_every_m", replan_every_m, "must be > 0");
+  require(max_consecutive_failures >= 1, "max_consecutive_failures", max_consecutive_failures, "must be >= 1");
   require(max_time_s > 0, "max_time_s", max_time_s, "must be > 0");
   require(icp_max_correspondence_m > 0, "icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0");
   require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
@@ -214,7 +216,11 @@ struct PlanningGrid {
   }
 };
 
-PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& like, const DiscoveryParams& params) {
+// `visited`: coarse cells the robot has passed within frontier_visited_radius_m of; frontiers
+// there are not goals any more. `bumped`: coarse cells where the bumper met an obstacle the laser
+// has not mapped (a wall end no beam hit); they count as obstacles.
+PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& like, const DiscoveryParams& params,
+                               const std::vector<std::uint8_t>& visited, const std::vector<std::uint8_t>& bumped) {
   PlanningGrid out;
   const double res = like.resolution_m();
   const int factor = std::max(1, static_cast<int>(std::lround(params.planning_cell_m / res)));
@@ -246,20 +252,32 @@ PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& lik
       }
     }
   }
-  // Clearance on the coarse grid: distance to blocked coarse cells.
-  cv::Mat open(out.h, out.w, CV_8U);
-  for (std::size_t i = 0; i < n; ++i) open.data[i] = blocked[i] ? 0 : 255;
+  // Clearance on the fine grid: the distance of each coarse cell's centre to the nearest mapped
+  // obstacle. (A coarse blocked-cell transform loses up to a coarse cell per side, which closes
+  // 1 m doors to a 0.5 m robot.)
+  cv::Mat open(fh, fw, CV_8U);
+  for (int r = 0; r < fh; ++r) {
+    for (int c = 0; c < fw; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * fw + c;
+      const bool bump = bumped[static_cast<std::size_t>(r / factor) * out.w + c / factor] != 0;
+      open.data[i] = bump || grid.State(i) == OccupancyGrid::kOccupied ? 0 : 255;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) blocked[i] = blocked[i] || bumped[i];
   cv::Mat distance;
   cv::distanceTransform(open, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  // Centre-to-centre distance to a blocked coarse cell; its obstacle may sit up to a quarter
-  // cell nearer on average, which the margin below absorbs.
-  const double need_cells = (params.robot_radius_m + params.clearance_margin_m) / out.cell_m + 0.25;
+  const double need_m = params.robot_radius_m + params.clearance_margin_m;
   out.traversable.assign(n, 0);
   out.frontier.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    // Seen free and never hit: sparse laser rays are enough to drive in and look closer.
-    const bool known_free = free_count[i] > 0 && !blocked[i];
-    out.traversable[i] = known_free && reinterpret_cast<const float*>(distance.data)[i] >= need_cells ? 1 : 0;
+  for (int r = 0; r < out.h; ++r) {
+    for (int c = 0; c < out.w; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * out.w + c;
+      const int fr = std::min(fh - 1, r * factor + factor / 2), fc = std::min(fw - 1, c * factor + factor / 2);
+      const double clearance_m = distance.at<float>(fr, fc) * res;
+      // Seen free and never hit: sparse laser rays are enough to drive in and look closer.
+      const bool known_free = free_count[i] > 0 && !blocked[i];
+      out.traversable[i] = known_free && clearance_m >= need_m ? 1 : 0;
+    }
   }
   const int min_weight = std::max(1, static_cast<int>(std::lround(params.min_frontier_m / res)));
   for (int r = 0; r < out.h; ++r) {
@@ -273,7 +291,7 @@ PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& lik
           if (rr >= 0 && cc >= 0 && rr < out.h && cc < out.w) weight += out.frontier_weight[static_cast<std::size_t>(rr * out.w + cc)];
         }
       }
-      out.frontier[static_cast<std::size_t>(i)] = weight >= min_weight ? 1 : 0;
+      out.frontier[static_cast<std::size_t>(i)] = weight >= min_weight && !visited[static_cast<std::size_t>(i)] ? 1 : 0;
     }
   }
   return out;
@@ -347,17 +365,27 @@ std::optional<int> NearestTraversable(const PlanningGrid& grid, const Point2d& p
   return std::nullopt;
 }
 
-bool TrulyFree(const OccupancyGrid& truth, const Point2d& p, double radius_m) {
-  // The robot's footprint (centre and eight rim points) must lie in free cells.
+// Points of the robot's footprint (centre and eight rim points) that lie outside free cells.
+int Contacts(const OccupancyGrid& truth, const Point2d& p, double radius_m) {
+  int contacts = 0;
   for (int k = -1; k < 8; ++k) {
     const Point2d q = k < 0 ? p : p + radius_m * Point2d(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4));
     const auto cell = truth.CellAt(q);
-    if (!cell || truth.at(*cell) != OccupancyGrid::kFree) return false;
+    if (!cell || truth.at(*cell) != OccupancyGrid::kFree) ++contacts;
   }
-  return true;
+  return contacts;
 }
 
+bool TrulyFree(const OccupancyGrid& truth, const Point2d& p, double radius_m) { return Contacts(truth, p, radius_m) == 0; }
+
 }  // namespace
+
+Point2d ExplorationStart(const FloorPlan& plan) {
+  for (const Room& room : plan.rooms) {
+    if (room.kind == "corridor" || room.kind == "square") return (room.min_m + room.max_m) / 2;
+  }
+  return Point2d(plan.width_m / 2, plan.height_m / 2);
+}
 
 DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, const DiscoveryParams& params, Rng& rng) {
   params.Validate();
@@ -385,6 +413,30 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   const double res = truth.resolution_m();
   double pose_error_sum = 0;
   double unmatched_m = 0;  // travel since the last accepted scan match
+  // Coarse planning cells the robot has come close to (in its own estimate).
+  const int factor = std::max(1, static_cast<int>(std::lround(params.planning_cell_m / res)));
+  const int coarse_w = (truth.width_cells() + factor - 1) / factor, coarse_h = (truth.height_cells() + factor - 1) / factor;
+  std::vector<std::uint8_t> visited(static_cast<std::size_t>(coarse_w) * coarse_h, 0);
+  std::vector<std::uint8_t> bumped(visited.size(), 0);
+  auto mark_bump = [&](const Point2d& p) {
+    const double cell = factor * res;
+    const int c = static_cast<int>(std::floor((p.x() - truth.origin().position_m.x()) / cell));
+    const int r = static_cast<int>(std::floor((p.y() - truth.origin().position_m.y()) / cell));
+    if (c >= 0 && r >= 0 && c < coarse_w && r < coarse_h) bumped[static_cast<std::size_t>(r) * coarse_w + c] = 1;
+  };
+  auto mark_visited = [&](const Point2d& p) {
+    const double cell = factor * res;
+    const Point2d origin = truth.origin().position_m;
+    const int reach = static_cast<int>(std::ceil(params.frontier_visited_radius_m / cell));
+    const int c0 = static_cast<int>(std::floor((p.x() - origin.x()) / cell));
+    const int r0 = static_cast<int>(std::floor((p.y() - origin.y()) / cell));
+    for (int r = std::max(0, r0 - reach); r <= std::min(coarse_h - 1, r0 + reach); ++r) {
+      for (int c = std::max(0, c0 - reach); c <= std::min(coarse_w - 1, c0 + reach); ++c) {
+        const Point2d centre = origin + cell * Point2d(c + 0.5, r + 0.5);
+        if ((centre - p).norm() <= params.frontier_visited_radius_m) visited[static_cast<std::size_t>(r) * coarse_w + c] = 1;
+      }
+    }
+  };
 
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
@@ -467,6 +519,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
                      params.mapping_beam_stride);
     ++result.scans_mapped;
+    mark_visited(estimate.position_m);
     result.true_path.push_back({t, true_pose});
     result.estimated_path.push_back({t, estimate});
     result.odometry_path.push_back({t, odometry});
@@ -486,7 +539,15 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     Pose2d next = true_pose;
     next.yaw_rad = WrapAngle(true_pose.yaw_rad + omega * dt);
     next.position_m += v * dt * Point2d(std::cos(true_pose.yaw_rad + omega * dt / 2), std::sin(true_pose.yaw_rad + omega * dt / 2));
-    if (!TrulyFree(truth, next.position_m, params.robot_radius_m * 0.8)) return false;  // bumper: stop
+    // Bumper: a move into contact stops; turning in place, and moving out of a contact, are allowed.
+    const double bumper_m = params.robot_radius_m * 0.8;
+    const int contacts = Contacts(truth, next.position_m, bumper_m);
+    if (contacts > 0 && v > 0 && contacts >= Contacts(truth, true_pose.position_m, bumper_m)) {
+      // The obstacle is just ahead of the bumper, in the robot's own estimate.
+      mark_bump(estimate.position_m + (params.robot_radius_m + 0.5 * params.planning_cell_m) *
+                                          Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad)));
+      return false;
+    }
     const Pose2d odometry_next = SampleOdometry(true_pose, next, odometry, params.odometry, odometry_rng);
     estimate = Compose(estimate, Between(odometry, odometry_next));
     odometry = odometry_next;
@@ -508,10 +569,19 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   }
   int failures = 0;
   while (t < params.max_time_s) {
-    const PlanningGrid planning = BuildPlanningGrid(grid, truth, params);
-    const auto from = NearestTraversable(planning, estimate.position_m);
+    PlanningGrid planning = BuildPlanningGrid(grid, truth, params, visited, bumped);
+    auto from = NearestTraversable(planning, estimate.position_m);
     std::vector<Point2d> path;
     if (from) path = PathToNearestFrontier(planning, *from);
+    if (path.empty()) {
+      // Trapped (a door narrowed by a stray hit, or entered at the clearance's edge): try again
+      // without the margin before calling the floor explored.
+      DiscoveryParams tight = params;
+      tight.clearance_margin_m = 0;
+      planning = BuildPlanningGrid(grid, truth, tight, visited, bumped);
+      from = NearestTraversable(planning, estimate.position_m);
+      if (from) path = PathToNearestFrontier(planning, *from);
+    }
     if (path.empty()) {
       result.complete = true;
       break;
@@ -529,10 +599,11 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       }
       if (result.path_length_m - travelled_at_start >= params.replan_every_m) break;
     }
+    if (!blocked) failures = 0;
     if (blocked) {
-      // Back off a little and replan; after repeated failures the frontier is abandoned by the
-      // map filling in around it.
-      if (++failures > 50) break;
+      // Turn away a little and replan; the map fills in meanwhile. Many failures in a row end
+      // the exploration (the robot cannot get anywhere).
+      if (++failures > params.max_consecutive_failures) break;
       const Point2d back = estimate.position_m - 0.3 * Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad));
       for (int k = 0; k < 10; ++k) step_towards(back);
     }

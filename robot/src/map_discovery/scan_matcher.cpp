@@ -28,6 +28,10 @@ void ScanMatchParams::Validate() const {
   require(iterations >= 1, "iterations", iterations, "must be >= 1");
   require(max_correction_m > 0, "max_correction_m", max_correction_m, "must be > 0");
   require(max_correction_rad > 0, "max_correction_rad", max_correction_rad, "must be > 0");
+  require(relocalize_max_m >= 0, "relocalize_max_m", relocalize_max_m, "must be >= 0");
+  require(relocalize_inlier_fraction >= 0 && relocalize_inlier_fraction <= 1, "relocalize_inlier_fraction",
+          relocalize_inlier_fraction, "must be in [0, 1]");
+  require(relocalize_rms_m > 0, "relocalize_rms_m", relocalize_rms_m, "must be > 0");
   require(min_inlier_fraction >= 0 && min_inlier_fraction <= 1, "min_inlier_fraction", min_inlier_fraction,
           "must be in [0, 1]");
 }
@@ -204,8 +208,11 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
   out.rms_m = inliers ? std::sqrt(squared_sum / inliers) : 0.0;
   const double shift = (Point2d(x(0), x(1)) - guess.position_m).norm();
   const double turn = std::abs(WrapAngle(x(2) - guess.yaw_rad));
-  if (out.inlier_fraction >= params.min_inlier_fraction && shift <= params.max_correction_m &&
-      turn <= params.max_correction_rad) {
+  // Small corrections need a plausible match; large ones (a revisit after drift) a clear one.
+  const bool small = shift <= params.max_correction_m && turn <= params.max_correction_rad;
+  const bool clear = out.inlier_fraction >= params.relocalize_inlier_fraction && out.rms_m <= params.relocalize_rms_m &&
+                     shift <= params.relocalize_max_m && turn <= params.max_correction_rad;
+  if (out.inlier_fraction >= params.min_inlier_fraction && (small || clear)) {
     out.pose = Pose2d{Point2d(x(0), x(1)), x(2)};
     out.accepted = true;
   }

@@ -20,6 +20,10 @@ namespace auf::gui {
 /// Which stages a scenario run executes (later issues add survey, recovery, localization).
 struct ScenarioStages {
   bool radio_study = true;  ///< The paper's radio studies on the generated floors.
+  /// Laser map discovery on the generated floors (about 1-1.5 min of computing per default
+  /// floor), scored against their rasters: the discovery.* metrics and the laser map panels of
+  /// fig-map-raw. Opt-in while its maps miss issue 5's targets; the segmentation uses the raster.
+  bool discovery = false;
   /// Signal recovery on the generated floors (recovery_stage.hpp: the AuF survey of the corridors
   /// and squares with stages a-d and the resurvey, the baseline survey, the maintenance days; all
   /// scored against the radio world): opt-in until its quality on the simulated world meets

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "auf/core/rng.hpp"
+#include "auf/core/types/floor_plan.hpp"
 #include "auf/core/types/geometry.hpp"
 #include "auf/core/types/occupancy_grid.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
@@ -42,11 +43,15 @@ struct DiscoveryParams {
   double log_odds_miss = -0.6;          ///< Added along a beam (two misses mark free).
   double log_odds_limit = 6.0;          ///< Clamp of the log odds.
   double robot_radius_m = 0.25;         ///< Pioneer 3-DX.
-  double clearance_margin_m = 0.10;     ///< Planning keeps this much more from obstacles.
+  double clearance_margin_m = 0.15;     ///< Planning keeps this much more from mapped obstacles.
   double planning_cell_m = 0.2;         ///< Cell of the exploration planner's grid.
   double min_frontier_m = 0.6;          ///< Frontiers shorter than this are ignored.
+  /// A frontier that stays open after the robot came this close (a laser shadow, a speckle of
+  /// cells no beam happened to cross) is no goal any more, so that exploration ends.
+  double frontier_visited_radius_m = 1.0;
   double replan_every_m = 2.0;          ///< Replanning interval while following a path.
   double max_time_s = 4 * 3600.0;       ///< Exploration gives up after this long.
+  int max_consecutive_failures = 20;    ///< Blocked paths in a row (bumper or no progress) that end it.
   ScanMatcher matcher = ScanMatcher::kWallSegments;
   ScanMatchParams matching;             ///< For kWallSegments.
   /// The match gate (ScanMatchParams::max_correction_*) widens by this per metre travelled since
@@ -89,6 +94,10 @@ struct DiscoveryResult {
   double pose_error_max_m = 0;
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
 };
+
+/// Where the default floors' exploration starts: the centre of the plan's first corridor or
+/// square (the lobby a robot is put down in), else the plan's centre.
+Point2d ExplorationStart(const FloorPlan& plan);
 
 /// Explores `truth` from `start` (which must be free). \throws ConfigError on bad params,
 /// RegionUnreachable if the start is not free.

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Scan-to-map matching, point to line: the scan's end points are moved onto the mapped wall
-/// segments by robust Gauss-Newton, after an optional small correlative search (Olson 2009). A weak prior towards
+/// segments by robust Gauss-Newton, after a correlative search in heading (Olson 2009). A weak prior towards
 /// the odometry guess decides the directions the walls leave free (along a bare corridor), where
 /// point-to-point ICP would stick to wherever its nearest neighbours happen to pull.
 
@@ -12,7 +12,7 @@
 namespace auf::robot {
 
 struct ScanMatchParams {
-  int beam_stride = 3;                  ///< Every n-th beam is matched.
+  int beam_stride = 2;                  ///< Every n-th beam is matched (3 drifted more on the default floors).
   double max_range_m = 30.0;            ///< Longer beams are not matched.
   double outlier_m = 0.30;              ///< End points farther than this from a mapped wall are ignored (new space).
   double huber_m = 0.03;                ///< Robust kernel: quadratic inside, linear beyond.
@@ -21,19 +21,29 @@ struct ScanMatchParams {
   /// P3-DX model), position and heading. Looser (0.1 m) lets a corridor's doors pull scans.
   double prior_sigma_m = 0.03;
   double prior_sigma_rad = 0.02;
-  /// Correlative search half-width in x and y, and in heading (0: off, the default). The search
-  /// scores without the prior, so along a bare corridor it picks a lattice point by noise, which
-  /// the prior then cannot pull back; odometry between scans stays well inside Gauss-Newton's basin.
+  /// Correlative search half-width in heading, and in x and y, before Gauss-Newton. The heading
+  /// search is on: the odometry's heading after a 0.4 rad turn is off by up to 0.065 rad (3.5
+  /// sigma of the P3-DX model), which puts far end points beyond outlier_m, and Gauss-Newton then
+  /// either rejects the scan or settles in a wrong minimum that the map inherits. Heading is
+  /// defined by any two walls, so the search cannot wander. The x/y search stays off: it scores
+  /// without the prior, so along a bare corridor it picks a lattice point by noise.
+  double search_yaw_rad = 0.12;
+  double search_yaw_step_rad = 0.005;
   double search_xy_m = 0.0;
   double search_xy_step_m = 0.05;
-  double search_yaw_rad = 0.0;
-  double search_yaw_step_rad = 0.0075;
   int iterations = 15;                  ///< Gauss-Newton iterations at most.
   double min_inlier_fraction = 0.35;    ///< Fewer matched points: the match is rejected.
   /// Corrections beyond these are rejected as false matches (a corridor's repeated doors can pull
-  /// a scan by a door pitch); odometry between two scans is never that far off.
-  double max_correction_m = 0.15;
-  double max_correction_rad = 0.05;
+  /// a scan by a door pitch). One scan's odometry error is about 1.5 cm and 0.02 rad (1 sigma):
+  /// 0.06 m is 4 sigma; the heading gate matches the search.
+  double max_correction_m = 0.06;
+  double max_correction_rad = 0.12;
+  /// Larger shifts, up to relocalize_max_m, are taken only from a clear match: most points on
+  /// mapped walls and close to them (a return to mapped space after drift). With a single
+  /// 0.15 m gate the default floors took false 0.1-0.2 m corrections near corners.
+  double relocalize_max_m = 0.4;
+  double relocalize_inlier_fraction = 0.8;
+  double relocalize_rms_m = 0.03;
   void Validate() const;                ///< Throws ConfigError naming the field.
 };
 
