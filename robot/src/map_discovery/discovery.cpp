@@ -419,6 +419,12 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(coarse_w) * coarse_h, 0);
   std::vector<std::uint8_t> bumped(visited.size(), 0);
   auto mark_bump = [&](const Point2d& p) {
+    // Where the laser has seen free space, the bump came from the robot's own pose error (it is
+    // off its planned line): marking it would close doors for good.
+    if (const auto fine = truth.CellAt(p);
+        fine && grid.State(static_cast<std::size_t>(fine->row) * truth.width_cells() + fine->col) == OccupancyGrid::kFree) {
+      return;
+    }
     const double cell = factor * res;
     const int c = static_cast<int>(std::floor((p.x() - truth.origin().position_m.x()) / cell));
     const int r = static_cast<int>(std::floor((p.y() - truth.origin().position_m.y()) / cell));
