@@ -57,6 +57,7 @@ render::Image Regions(const std::string& title, const OccupancyGrid& map, const 
 
 void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloor>& floors, FigureSink& sink) {
   std::vector<Panel> raw, inflated, free_space, grouped, ripples, final_regions;
+  bool discovered_any = false;
   for (const StoredFloor& floor : floors) {
     if (floor.map.empty()) continue;
     const fs::path dir = run.dir / "floors";
@@ -73,6 +74,7 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
               << 100 * *walls_right << " % right";
       }
       raw.push_back({name + " laser map", "map-discovered-" + name, MapOnly(title.str(), discovered), std::nullopt});
+      discovered_any = true;
     }
     if (!fs::exists(dir / (name + "_inflated.yaml"))) continue;
     const OccupancyGrid reduced = ReadRosMap(dir / (name + "_inflated.yaml"));
@@ -115,7 +117,7 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
   }
   sink.Add("map-raw", raw,
            run.manifest.value("job", "") == "scenario"
-               ? (run.metrics.Get("discovery." + (floors.empty() ? std::string() : floors.front().name) + ".free_cell_accuracy")
+               ? (discovered_any
                       ? "Simulated floors: the ground-truth raster, and the grid the robot built by frontier exploration "
                         "with scan-to-map matching (walls right = within one cell; the segmentation uses the raster)."
                       : "Simulated floors: the ground-truth raster (laser map discovery runs with --discovery).")
