@@ -418,6 +418,12 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   const int coarse_w = (truth.width_cells() + factor - 1) / factor, coarse_h = (truth.height_cells() + factor - 1) / factor;
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(coarse_w) * coarse_h, 0);
   std::vector<std::uint8_t> bumped(visited.size(), 0);
+  const double coarse_m = factor * res;
+  // The coarse cell (column, row) holding p; may lie outside the grid.
+  auto coarse_cell = [&](const Point2d& p) {
+    const Point2d at = (p - truth.origin().position_m) / coarse_m;
+    return std::pair<int, int>(static_cast<int>(std::floor(at.x())), static_cast<int>(std::floor(at.y())));
+  };
   auto mark_bump = [&](const Point2d& p) {
     // Where the laser has seen free space, the bump came from the robot's own pose error (it is
     // off its planned line): marking it would close doors for good.
@@ -425,20 +431,15 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
         fine && grid.State(static_cast<std::size_t>(fine->row) * truth.width_cells() + fine->col) == OccupancyGrid::kFree) {
       return;
     }
-    const double cell = factor * res;
-    const int c = static_cast<int>(std::floor((p.x() - truth.origin().position_m.x()) / cell));
-    const int r = static_cast<int>(std::floor((p.y() - truth.origin().position_m.y()) / cell));
+    const auto [c, r] = coarse_cell(p);
     if (c >= 0 && r >= 0 && c < coarse_w && r < coarse_h) bumped[static_cast<std::size_t>(r) * coarse_w + c] = 1;
   };
   auto mark_visited = [&](const Point2d& p) {
-    const double cell = factor * res;
-    const Point2d origin = truth.origin().position_m;
-    const int reach = static_cast<int>(std::ceil(params.frontier_visited_radius_m / cell));
-    const int c0 = static_cast<int>(std::floor((p.x() - origin.x()) / cell));
-    const int r0 = static_cast<int>(std::floor((p.y() - origin.y()) / cell));
+    const int reach = static_cast<int>(std::ceil(params.frontier_visited_radius_m / coarse_m));
+    const auto [c0, r0] = coarse_cell(p);
     for (int r = std::max(0, r0 - reach); r <= std::min(coarse_h - 1, r0 + reach); ++r) {
       for (int c = std::max(0, c0 - reach); c <= std::min(coarse_w - 1, c0 + reach); ++c) {
-        const Point2d centre = origin + cell * Point2d(c + 0.5, r + 0.5);
+        const Point2d centre = truth.origin().position_m + coarse_m * Point2d(c + 0.5, r + 0.5);
         if ((centre - p).norm() <= params.frontier_visited_radius_m) visited[static_cast<std::size_t>(r) * coarse_w + c] = 1;
       }
     }
