@@ -36,6 +36,8 @@ void DiscoveryParams::Validate() const {
   require(frontier_visited_radius_m >= 0, "frontier_visited_radius_m", frontier_visited_radius_m, "must be >= 0");
   require(replan_every_m > 0, "replan_every_m", replan_every_m, "must be > 0");
   require(max_consecutive_failures >= 1, "max_consecutive_failures", max_consecutive_failures, "must be >= 1");
+  require(abandon_frontier_after_failures >= 1, "abandon_frontier_after_failures", abandon_frontier_after_failures,
+          "must be >= 1");
   require(max_time_s > 0, "max_time_s", max_time_s, "must be > 0");
   require(icp_max_correspondence_m > 0, "icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0");
   require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
@@ -608,9 +610,11 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     }
     if (!blocked) failures = 0;
     if (blocked) {
-      // Turn away a little and replan; the map fills in meanwhile. Many failures in a row end
-      // the exploration (the robot cannot get anywhere).
+      // Turn away a little and replan; the map fills in meanwhile. After a few failures in a row
+      // the frontier the path led to is given up (marked as visited); many end the exploration
+      // (the robot cannot get anywhere).
       if (++failures > params.max_consecutive_failures) break;
+      if (failures >= params.abandon_frontier_after_failures) mark_visited(path.back());
       const Point2d back = estimate.position_m - 0.3 * Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad));
       for (int k = 0; k < 10; ++k) step_towards(back);
     }

@@ -47,11 +47,15 @@ struct DiscoveryParams {
   double planning_cell_m = 0.2;         ///< Cell of the exploration planner's grid.
   double min_frontier_m = 0.6;          ///< Frontiers shorter than this are ignored.
   /// A frontier that stays open after the robot came this close (a laser shadow, a speckle of
-  /// cells no beam happened to cross) is no goal any more, so that exploration ends.
-  double frontier_visited_radius_m = 1.0;
+  /// cells no beam happened to cross) is no goal any more, so that exploration ends. Over three
+  /// seeds per default floor, 2 m against 1 m: walls right 62 / 80 % against 42 / 66 % (3F / 6F),
+  /// free cells 95.2 / 97.3 % against 95.7 / 97.4 %, paths 1.4-2.7 km against 1.6-5 km (before
+  /// abandon_frontier_after_failures, which then made every run end complete).
+  double frontier_visited_radius_m = 2.0;
   double replan_every_m = 2.0;          ///< Replanning interval while following a path.
   double max_time_s = 4 * 3600.0;       ///< Exploration gives up after this long.
   int max_consecutive_failures = 20;    ///< Blocked paths in a row (bumper or no progress) that end it.
+  int abandon_frontier_after_failures = 3;  ///< Blocked paths in a row after which their frontier is given up.
   ScanMatcher matcher = ScanMatcher::kWallSegments;
   ScanMatchParams matching;             ///< For kWallSegments.
   /// The match gate (ScanMatchParams::max_correction_*) widens by this per metre travelled since
