@@ -198,15 +198,18 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ScanCloud(const LaserScan& scan, const Pose2
   return cloud;
 }
 
-// The exploration planner's coarse grid: traversable cells (known free, clear of obstacles) and
-// frontier cells (traversable, next to unknown fine cells).
-struct PlanningGrid {
-  int w = 0, h = 0;
+// The exploration planner's coarse lattice over the map: `factor` x `factor` map cells each.
+struct CoarseLattice {
+  int factor = 1, w = 0, h = 0;
   double cell_m = 0;
   Point2d origin;
-  std::vector<std::uint8_t> traversable, frontier;
-  std::vector<int> frontier_weight;  // fine frontier cells in the coarse cell
 
+  CoarseLattice() = default;
+  CoarseLattice(const OccupancyGrid& like, double planning_cell_m)
+      : factor(std::max(1, static_cast<int>(std::lround(planning_cell_m / like.resolution_m())))),
+        w((like.width_cells() + factor - 1) / factor), h((like.height_cells() + factor - 1) / factor),
+        cell_m(factor * like.resolution_m()), origin(like.origin().position_m) {}
+  std::size_t size() const { return static_cast<std::size_t>(w) * h; }
   std::optional<int> IndexAt(const Point2d& p) const {
     const int c = static_cast<int>(std::floor((p.x() - origin.x()) / cell_m));
     const int r = static_cast<int>(std::floor((p.y() - origin.y()) / cell_m));
@@ -218,19 +221,23 @@ struct PlanningGrid {
   }
 };
 
+// The exploration planner's grid: traversable cells (known free, clear of obstacles) and
+// frontier cells (traversable, next to unknown fine cells).
+struct PlanningGrid : CoarseLattice {
+  std::vector<std::uint8_t> traversable, frontier;
+  std::vector<int> frontier_weight;  // fine frontier cells in the coarse cell
+};
+
 // `visited`: coarse cells the robot has passed within frontier_visited_radius_m of; frontiers
 // there are not goals any more. `bumped`: coarse cells where the bumper met an obstacle the laser
 // has not mapped (a wall end no beam hit); they count as obstacles.
 PlanningGrid BuildPlanningGrid(const LogOddsGrid& grid, const OccupancyGrid& like, const DiscoveryParams& params,
                                const std::vector<std::uint8_t>& visited, const std::vector<std::uint8_t>& bumped) {
   PlanningGrid out;
+  static_cast<CoarseLattice&>(out) = CoarseLattice(like, params.planning_cell_m);
   const double res = like.resolution_m();
-  const int factor = std::max(1, static_cast<int>(std::lround(params.planning_cell_m / res)));
-  out.cell_m = factor * res;
-  out.w = (grid.width() + factor - 1) / factor;
-  out.h = (grid.height() + factor - 1) / factor;
-  out.origin = like.origin().position_m;
-  const std::size_t n = static_cast<std::size_t>(out.w) * out.h;
+  const int factor = out.factor;
+  const std::size_t n = out.size();
   std::vector<int> free_count(n, 0), blocked(n, 0), unknown_count(n, 0);
   out.frontier_weight.assign(n, 0);
   const int fw = grid.width(), fh = grid.height();
@@ -415,17 +422,10 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   const double res = truth.resolution_m();
   double pose_error_sum = 0;
   double unmatched_m = 0;  // travel since the last accepted scan match
-  // Coarse planning cells the robot has come close to (in its own estimate).
-  const int factor = std::max(1, static_cast<int>(std::lround(params.planning_cell_m / res)));
-  const int coarse_w = (truth.width_cells() + factor - 1) / factor, coarse_h = (truth.height_cells() + factor - 1) / factor;
-  std::vector<std::uint8_t> visited(static_cast<std::size_t>(coarse_w) * coarse_h, 0);
-  std::vector<std::uint8_t> bumped(visited.size(), 0);
-  const double coarse_m = factor * res;
-  // The coarse cell (column, row) holding p; may lie outside the grid.
-  auto coarse_cell = [&](const Point2d& p) {
-    const Point2d at = (p - truth.origin().position_m) / coarse_m;
-    return std::pair<int, int>(static_cast<int>(std::floor(at.x())), static_cast<int>(std::floor(at.y())));
-  };
+  // Planning cells the robot has come close to (in its own estimate), and where it bumped.
+  const CoarseLattice lattice(truth, params.planning_cell_m);
+  std::vector<std::uint8_t> visited(lattice.size(), 0);
+  std::vector<std::uint8_t> bumped(lattice.size(), 0);
   auto mark_bump = [&](const Point2d& p) {
     // Where the laser has seen free space, the bump came from the robot's own pose error (it is
     // off its planned line): marking it would close doors for good.
@@ -433,16 +433,17 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
         fine && grid.State(static_cast<std::size_t>(fine->row) * truth.width_cells() + fine->col) == OccupancyGrid::kFree) {
       return;
     }
-    const auto [c, r] = coarse_cell(p);
-    if (c >= 0 && r >= 0 && c < coarse_w && r < coarse_h) bumped[static_cast<std::size_t>(r) * coarse_w + c] = 1;
+    if (const auto at = lattice.IndexAt(p)) bumped[static_cast<std::size_t>(*at)] = 1;
   };
   auto mark_visited = [&](const Point2d& p) {
-    const int reach = static_cast<int>(std::ceil(params.frontier_visited_radius_m / coarse_m));
-    const auto [c0, r0] = coarse_cell(p);
-    for (int r = std::max(0, r0 - reach); r <= std::min(coarse_h - 1, r0 + reach); ++r) {
-      for (int c = std::max(0, c0 - reach); c <= std::min(coarse_w - 1, c0 + reach); ++c) {
-        const Point2d centre = truth.origin().position_m + coarse_m * Point2d(c + 0.5, r + 0.5);
-        if ((centre - p).norm() <= params.frontier_visited_radius_m) visited[static_cast<std::size_t>(r) * coarse_w + c] = 1;
+    const auto at = lattice.IndexAt(p);
+    if (!at) return;
+    const int reach = static_cast<int>(std::ceil(params.frontier_visited_radius_m / lattice.cell_m));
+    const int r0 = *at / lattice.w, c0 = *at % lattice.w;
+    for (int r = std::max(0, r0 - reach); r <= std::min(lattice.h - 1, r0 + reach); ++r) {
+      for (int c = std::max(0, c0 - reach); c <= std::min(lattice.w - 1, c0 + reach); ++c) {
+        const int i = r * lattice.w + c;
+        if ((lattice.Center(i) - p).norm() <= params.frontier_visited_radius_m) visited[static_cast<std::size_t>(i)] = 1;
       }
     }
   };
@@ -608,8 +609,9 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       }
       if (result.path_length_m - travelled_at_start >= params.replan_every_m) break;
     }
-    if (!blocked) failures = 0;
-    if (blocked) {
+    if (!blocked) {
+      failures = 0;
+    } else {
       // Turn away a little and replan; the map fills in meanwhile. After a few failures in a row
       // the frontier the path led to is given up (marked as visited); many end the exploration
       // (the robot cannot get anywhere).
