@@ -5,6 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+
 #include <filesystem>
 
 #include "auf/core/io/map_io.hpp"
@@ -54,7 +56,10 @@ void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
 }
 
 // Discovery of a default floor: wall time of the simulation, and the quality figures the issue
-// asks for (simulated exploration time, cell accuracies, pose error).
+// asks for (simulated exploration time, cell accuracies, pose error), per exploration seed. One
+// run decides little: a single false match or drift sets a run's wall figure, so the defaults
+// are judged on the seeds together (1-6: fresh seeds; 7, 11 and 23 were those the earlier
+// defaults were chosen on, and on them any change looked worse).
 void BM_DiscoverDefaultFloor(benchmark::State& state) {
   const auf::ScenarioParams scenario = auf::DefaultScenario();
   const int index = static_cast<int>(state.range(0));
@@ -63,7 +68,7 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   const auf::Point2d start = auf::robot::ExplorationStart(floor.plan);
   auf::robot::DiscoveryResult result;
   for (auto _ : state) {
-    auf::Rng rng(7);
+    auf::Rng rng(static_cast<std::uint64_t>(state.range(1)));
     result = auf::robot::DiscoverMap(floor.map, auf::Pose2d{start, 0.0}, auf::robot::DiscoveryParams{}, rng);
   }
   state.SetLabel(floor.plan.name);
@@ -80,7 +85,11 @@ BENCHMARK_CAPTURE(BM_Segmentation, Freiburg52_scan, std::string("Freiburg52_scan
 BENCHMARK_CAPTURE(BM_Segmentation, lab_a_scan, std::string("lab_a_scan"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, office_a, std::string("office_a"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_DiscoverDefaultFloor)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_DiscoverDefaultFloor)
+    ->ArgsProduct({{0, 1}, {1, 2, 3, 4, 5, 6}})
+    ->ArgNames({"floor", "seed"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

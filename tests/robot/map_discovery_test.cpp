@@ -200,6 +200,59 @@ TEST(ScanMatcher, TakesLargeCorrectionsOnlyFromClearMatches) {
   EXPECT_THROW(bad.Validate(), ConfigError);
 }
 
+// An 80 x 2 m corridor (its ends beyond the laser's 30 m from the middle) with 0.2 m deep,
+// 1 m wide, 0.3 m deep door recess at x = 42.5 m: only its edge pins the position along it.
+OccupancyGrid Corridor() {
+  const double res = 0.05;
+  OccupancyGrid map(1640, 60, res, Pose2d{Point2d(-1, -0.5), 0}, OccupancyGrid::kUnknown);
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) {
+      const Point2d p = map.CellCenter({c, r});
+      const bool recess = p.y() < 0 && p.y() > -0.3 && p.x() > 42.5 && p.x() < 43.5;
+      const bool inside = p.x() > 0 && p.x() < 80 && ((p.y() > 0 && p.y() < 2) || recess);
+      const bool wall = !inside && p.x() > -0.1 && p.x() < 80.1 && p.y() > -0.45 && p.y() < 2.1;
+      if (wall) map.at({c, r}) = OccupancyGrid::kOccupied;
+      else if (inside) map.at({c, r}) = OccupancyGrid::kFree;
+    }
+  }
+  return map;
+}
+
+TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
+  // Along a bare corridor only the recess edges pin the position: a clear-looking match there
+  // may not move the estimate beyond the small gate (on 3F three such matches slid it 0.5 m).
+  const OccupancyGrid truth = Corridor();
+  LaserParams laser;  // noise-free: range noise tilts the near walls' segments, which pins every direction a little
+  laser.noise_near_m = laser.noise_far_m = 0;
+  laser.dropout_probability = 0;
+  Rng rng(11);
+  const WallMap walls = MapFromScans(truth, {Pose2d{Point2d(38.0, 1.0), 0.0}, Pose2d{Point2d(42.0, 1.0), M_PI}}, laser, rng);
+  const Pose2d at{Point2d(40.3, 1.0), 0.0};
+  const std::vector<Point2d> points = EndPoints(SimulateLaserScan(truth, at, laser, rng), laser);
+  const Pose2d guess{at.position_m + Point2d(0.12, 0.0), at.yaw_rad};
+  const ScanMatchParams defaults;
+  const ScanMatch along = MatchScan(walls, points, guess, defaults);
+  EXPECT_LT(along.points_along_correction, defaults.relocalize_min_points_along);
+  EXPECT_FALSE(along.accepted);
+  EXPECT_EQ(along.pose.position_m, guess.position_m);
+  ScanMatchParams unchecked;
+  unchecked.relocalize_min_points_along = 0;
+  const ScanMatch slid = MatchScan(walls, points, guess, unchecked);
+  ASSERT_TRUE(slid.accepted) << "without the check the match is clear: the test shows nothing";
+  EXPECT_GT((slid.pose.position_m - guess.position_m).norm(), defaults.max_correction_m);
+  // In the hall every direction is pinned, and the same correction is taken.
+  const OccupancyGrid hall = Hall();
+  const WallMap hall_walls = MapFromScans(hall, {Pose2d{Point2d(2.0, 3.0), 0.0}}, laser, rng);
+  const Pose2d in_hall{Point2d(2.2, 3.1), 0.1};
+  const ScanMatch pinned = MatchScan(hall_walls, EndPoints(SimulateLaserScan(hall, in_hall, laser, rng), laser),
+                                     Pose2d{in_hall.position_m + Point2d(0.12, 0.0), in_hall.yaw_rad}, defaults);
+  ASSERT_TRUE(pinned.accepted);
+  EXPECT_GT(pinned.points_along_correction, defaults.relocalize_min_points_along);
+  EXPECT_LT((pinned.pose.position_m - in_hall.position_m).norm(), 0.01);
+  unchecked.relocalize_min_points_along = -1;
+  EXPECT_THROW(unchecked.Validate(), ConfigError);
+}
+
 TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   const OccupancyGrid truth = Hall();
   Rng rng(11);

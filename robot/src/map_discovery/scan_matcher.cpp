@@ -32,6 +32,7 @@ void ScanMatchParams::Validate() const {
   require(relocalize_inlier_fraction >= 0 && relocalize_inlier_fraction <= 1, "relocalize_inlier_fraction",
           relocalize_inlier_fraction, "must be in [0, 1]");
   require(relocalize_rms_m > 0, "relocalize_rms_m", relocalize_rms_m, "must be > 0");
+  require(relocalize_min_points_along >= 0, "relocalize_min_points_along", relocalize_min_points_along, "must be >= 0");
   require(min_inlier_fraction >= 0 && min_inlier_fraction <= 1, "min_inlier_fraction", min_inlier_fraction,
           "must be in [0, 1]");
 }
@@ -175,6 +176,7 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
                                      1.0 / (params.prior_sigma_rad * params.prior_sigma_rad));
   int inliers = 0;
   double squared_sum = 0;
+  Eigen::Matrix3d data_information = Eigen::Matrix3d::Zero();  // of the last iteration, without the prior
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     Eigen::Matrix3d H = prior_weight.asDiagonal();
     Eigen::Vector3d prior_error = x - prior;
@@ -197,6 +199,8 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
       H += w * J * J.transpose();
       b += w * J * r;
     }
+    data_information = H;
+    data_information.diagonal() -= prior_weight;
     const Eigen::Vector3d step = -H.ldlt().solve(b);
     if (!step.allFinite()) break;
     x += step;
@@ -206,11 +210,23 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
   }
   out.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points_robot.size());
   out.rms_m = inliers ? std::sqrt(squared_sum / inliers) : 0.0;
-  const double shift = (Point2d(x(0), x(1)) - guess.position_m).norm();
+  const Point2d correction = Point2d(x(0), x(1)) - guess.position_m;
+  const double shift = correction.norm();
+  // How firmly the walls pin the position along the correction, in end points (the data's
+  // information along it, the heading marginalised out, times point_sigma_m^2): a bare corridor
+  // pins the position across it firmly but along it only by its few door frames.
+  if (shift > 0 && data_information(2, 2) > 0) {
+    const Eigen::Matrix2d position = data_information.topLeftCorner<2, 2>() - data_information.topRightCorner<2, 1>() *
+                                                                                  data_information.bottomLeftCorner<1, 2>() /
+                                                                                  data_information(2, 2);
+    const Eigen::Vector2d u(correction.x() / shift, correction.y() / shift);
+    out.points_along_correction = u.dot(position * u) / wp;
+  }
   const double turn = std::abs(WrapAngle(x(2) - guess.yaw_rad));
   // Small corrections need a plausible match; large ones (a revisit after drift) a clear one.
   const bool small = shift <= params.max_correction_m && turn <= params.max_correction_rad;
   const bool clear = out.inlier_fraction >= params.relocalize_inlier_fraction && out.rms_m <= params.relocalize_rms_m &&
+                     out.points_along_correction >= params.relocalize_min_points_along &&
                      shift <= params.relocalize_max_m && turn <= params.max_correction_rad;
   if (out.inlier_fraction >= params.min_inlier_fraction && (small || clear)) {
     out.pose = Pose2d{Point2d(x(0), x(1)), x(2)};

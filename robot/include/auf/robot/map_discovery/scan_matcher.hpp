@@ -44,6 +44,14 @@ struct ScanMatchParams {
   double relocalize_max_m = 0.4;
   double relocalize_inlier_fraction = 0.8;
   double relocalize_rms_m = 0.03;
+  /// ...and pinned along its own direction by at least this many end points' worth of wall (the
+  /// information along the correction, heading marginalised, times point_sigma_m^2). A bare
+  /// corridor pins the position across it but only by a few door frames along it: on 3F three
+  /// clear-looking matches in a row slid the estimate 0.5 m along a corridor with 5.5-6.9 points
+  /// along their corrections, while the large corrections that helped had 19-190. Over fresh
+  /// seeds 1-6 per default floor it acted on 2 of 12 runs (6F: walls right 37 -> 54 % and
+  /// 37.5 -> 40 %), and on 3F seed 11 it stopped that slide (walls 50 -> 70 %).
+  double relocalize_min_points_along = 10.0;
   void Validate() const;                ///< Throws ConfigError naming the field.
 };
 
@@ -100,6 +108,7 @@ struct ScanMatch {
   bool accepted = false;
   double inlier_fraction = 0;    ///< Matched end points within outlier_m of a wall.
   double rms_m = 0;              ///< RMS distance of the inliers to the wall surfaces.
+  double points_along_correction = 0;  ///< How firmly the walls pin the correction's direction, in end points.
   int iterations = 0;
 };
 
