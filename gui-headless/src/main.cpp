@@ -247,8 +247,8 @@ int main(int argc, char** argv) {
   recover_peer->add_option("--threads", recover_request.params.threads, "Worker threads over (region, AP, band) tasks")
       ->capture_default_str();
   recover_peer->add_option("--refit", recover_refit,
-                           "Hyperparameters: fixed (the first fit), once (refitted once on the inliers) or reoptimise (after every removal)")
-      ->check(CLI::IsMember({"fixed", "once", "reoptimise"}))
+                           "Hyperparameters: fixed (the first fit), relative (the first fit in units of the kept readings' spread, the peer's), once (refitted once on the inliers) or reoptimise (after every removal)")
+      ->check(CLI::IsMember({"fixed", "relative", "once", "reoptimise"}))
       ->capture_default_str();
   recover_peer->add_option("--border-margin", recover_request.params.border_margin_m,
                            "Metres of neighbouring scans each region's map fit also takes (0: the peer's rule)")
@@ -395,7 +395,8 @@ int main(int argc, char** argv) {
       recover_request.data_dir = recover_dir;
       if (!recover_out.empty()) recover_request.out_dir = recover_out;
       recover_request.use_previous = !recover_no_prev;
-      recover_request.params.abnormal.refit = recover_refit == "fixed"    ? auf::recovery::RefitRule::kFixed
+      recover_request.params.abnormal.refit = recover_refit == "fixed"      ? auf::recovery::RefitRule::kFixed
+                                              : recover_refit == "relative" ? auf::recovery::RefitRule::kFixedRelative
                                               : recover_refit == "once"     ? auf::recovery::RefitRule::kOnceOnInliers
                                                                             : auf::recovery::RefitRule::kReoptimise;
       recover_request.params.lost.cross_validate = !recover_fixed_svr;

@@ -1,8 +1,9 @@
 #!/bin/bash
 # Side by side with the scikit-learn peer (issue 7): generates the peer's inputs for each scan
 # count, runs the peer (refit fixed, OpenBLAS one thread, its README's malloc settings) and
-# `auf recover-peer` (one thread, then both cores) on the same files, and prints time per stage,
-# the ratio and the quality figures of both.
+# `auf recover-peer` (one thread, then both cores, then one thread with the peer's refit rule,
+# --refit relative) on the same files, and prints time per stage, the ratio and the quality
+# figures of both.
 #
 #   tests/bench/peer_compare.sh [BUILD_DIR] [N ...]      (default: build 300 1000 3000)
 #
@@ -32,6 +33,7 @@ for n in "${counts[@]}"; do
   fi
   "$auf" -q recover-peer "$data" --out "$work/auf${n}_t1" --threads 1 >/dev/null
   "$auf" -q recover-peer "$data" --out "$work/auf${n}_t2" --threads 2 >/dev/null
+  "$auf" -q recover-peer "$data" --out "$work/auf${n}_rel" --threads 1 --refit relative >/dev/null
 done
 "$py" - "$work" "${counts[@]}" <<'PY'
 import json, sys
@@ -50,7 +52,8 @@ print(f"{'n':>5} {'run':<9}" + "".join(f"{s:>16}" for s in stages) + f"{'a-d s':
 for n in counts:
     pt, pq = load(f"{work}/peer{n}")
     peer_total = sum(pt[s] for s in stages)
-    for name, d in [("peer", f"{work}/peer{n}"), ("auf 1 thr", f"{work}/auf{n}_t1"), ("auf 2 thr", f"{work}/auf{n}_t2")]:
+    for name, d in [("peer", f"{work}/peer{n}"), ("auf 1 thr", f"{work}/auf{n}_t1"), ("auf 2 thr", f"{work}/auf{n}_t2"),
+                    ("auf rel", f"{work}/auf{n}_rel")]:
         t, q = load(d)
         total = sum(t[s] for s in stages)
         print(f"{n:>5} {name:<9}" + "".join(f"{t[s]:>16.3f}" for s in stages) + f"{total:>9.2f}{peer_total / total:>8.1f}"

@@ -96,6 +96,47 @@ TEST(AbnormalDetection, FindsInjectedOutliersWithFixedHyperparameters) {
   EXPECT_GE(static_cast<double>(hits) / static_cast<double>(injected), 0.9);
 }
 
+TEST(AbnormalDetection, RelativeRuleScalesTheKernelWithTheSpreadOfTheReadingsKept) {
+  // The peer's rule (scikit-learn's normalize_y under fixed hyperparameters): sigma_f and sigma_n
+  // follow the spread of the readings kept. A common scale leaves the posterior mean as it is, so
+  // the removals run in the same order as with kFixed and go on while the shrunken noise says so.
+  AbnormalDetectionParams params;
+  params.refit = RefitRule::kFixedRelative;
+  std::size_t more = 0;
+  for (int draw = 0; draw < 6; ++draw) {
+    Rng rng(static_cast<std::uint64_t>(21 + draw));
+    const Readings r = Simulate(300, 0.05, rng);
+    const AbnormalDetection fixed = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+    const AbnormalDetection relative = DetectAbnormal(r.x, r.y, params);
+    ASSERT_GE(relative.abnormal.size(), fixed.abnormal.size());
+    more += relative.abnormal.size() - fixed.abnormal.size();
+    for (std::size_t k = 0; k < fixed.abnormal.size(); ++k) EXPECT_EQ(relative.abnormal[k], fixed.abnormal[k]);
+    std::vector<bool> removed(r.x.size(), false);
+    for (const std::size_t i : relative.abnormal) removed[i] = true;
+    auto spread = [&](bool kept_only) {
+      double sum = 0, squares = 0, count = 0;
+      for (std::size_t i = 0; i < r.x.size(); ++i) {
+        if (kept_only && removed[i]) continue;
+        const double v = r.y(static_cast<Eigen::Index>(i));
+        sum += v;
+        squares += v * v;
+        ++count;
+      }
+      return std::sqrt(squares / count - (sum / count) * (sum / count));
+    };
+    const double scale = spread(true) / spread(false);
+    EXPECT_LT(scale, 1.0);
+    EXPECT_EQ(relative.first_fit.noise_sigma_db, fixed.first_fit.noise_sigma_db);
+    EXPECT_NEAR(relative.final_fit.noise_sigma_db, scale * relative.first_fit.noise_sigma_db, 1e-9);
+    EXPECT_NEAR(relative.final_fit.signal_sigma_db, scale * relative.first_fit.signal_sigma_db, 1e-9);
+    EXPECT_EQ(relative.final_fit.length_scale_m, relative.first_fit.length_scale_m);
+    EXPECT_EQ(relative.fits, 1);
+    ExpectPredictionsOfAFreshPosterior(r, relative, 1e-7);
+    for (const double residual : relative.residuals) EXPECT_GT(residual, params.threshold);
+  }
+  EXPECT_GT(more, 0u) << "the spread never shrank enough to flag more: the test shows nothing";
+}
+
 TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {
   Rng rng(4);
   const Readings r = Simulate(120, 0.08, rng);

@@ -154,8 +154,15 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     }
     inverse.Reset(std::move(p0));
   };
+  // kFixedRelative: the kernel in units of the kept readings' spread. A common factor c on sigma_f
+  // and sigma_n leaves the posterior mean as it is and scales its variance by c^2, so the
+  // residuals divide by c.
+  auto spread = [](const Eigen::VectorXd& v) { return std::sqrt((v.array() - v.mean()).square().mean()); };
+  const double first_spread = spread(y_db);
+  double scale = 1.0;
   update_posterior();
   while (true) {
+    if (params.refit == RefitRule::kFixedRelative && first_spread > 0) scale = spread(kept_y) / first_spread;
     // At a training point: y - mu* = sigma_n^2 alpha, Sigma* = 2 sigma_n^2 - sigma_n^4 P_ii.
     const double sn2 = hyper.noise_sigma_db * hyper.noise_sigma_db;
     std::size_t worst = 0;
@@ -164,7 +171,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
       if (!kept[i]) continue;
       const auto k = static_cast<Eigen::Index>(i);
       const double variance = std::max(2 * sn2 - sn2 * sn2 * inverse.Diagonal(k), 1e-12);
-      const double r = std::abs(sn2 * alpha(k)) / std::sqrt(variance);
+      const double r = std::abs(sn2 * alpha(k)) / std::sqrt(variance) / scale;
       if (r > worst_r) {
         worst_r = r;
         worst = i;
@@ -192,7 +199,9 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     update_posterior();
   }
   out.final_fit = hyper;
-  // The final posterior's mean at the removed readings.
+  out.final_fit.signal_sigma_db *= scale;
+  out.final_fit.noise_sigma_db *= scale;
+  // The final posterior's mean at the removed readings (the same at any common kernel scale).
   const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper.length_scale_m * hyper.length_scale_m);
   for (const std::size_t removed : out.abnormal) {

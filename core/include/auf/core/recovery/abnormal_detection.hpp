@@ -5,8 +5,8 @@
 /// predictive standard deviation of a reading, noise included) above the threshold is removed,
 /// the GP is refitted and the test repeats until no residual exceeds it.
 ///
-/// Refit rule. kFixed (the default) keeps the first fit's hyperparameters and only removes the
-/// reading from the posterior, exactly: the inverse kernel matrix without row and column j is
+/// Refit rule. kFixed (the default) and kFixedRelative keep the first fit's hyperparameters and
+/// only remove the reading from the posterior, exactly: the inverse kernel matrix without row and column j is
 /// the Schur complement P' = P_-j,-j - P_-j,j P_j,-j / P_jj, and it gives the residuals'
 /// variances directly (Sigma*_i = 2 sigma_n^2 - sigma_n^4 P_ii at a training point). The
 /// complements are kept as rank-one corrections to the first inverse, so the k-th removal costs
@@ -33,8 +33,21 @@ namespace auf::recovery {
 /// inliers removes that inflation but, the 1.96 rule being a per-reading test, it then flags
 /// the Gaussian tails: measured, peer data at 1000 scans precision 0.50 / recall 1.00 (kFixed
 /// 0.95 / 0.98), simulated world precision 0.34-0.37 / recall 0.74-0.78 (kFixed 0.52 / 0.60-0.62).
-/// It is there to be measured. kReoptimise: ML-II after every removal.
-enum class RefitRule { kFixed, kOnceOnInliers, kReoptimise };
+/// It is there to be measured. kReoptimise: ML-II after every removal. kFixedRelative: the first
+/// fit's hyperparameters in units of the readings' spread, sigma_f and sigma_n scaled after each
+/// removal by the standard deviation of the readings kept over that of all of them. That is what
+/// scikit-learn's normalize_y does to fixed hyperparameters, so it is the peer's rule: the spread
+/// shrinks as outliers go, and so does the noise they inflated. It costs nothing (a common factor
+/// on the kernel leaves the posterior mean as it is and scales the residuals). Measured on the
+/// peer's data (precision / recall): 300 scans, five seeds, 0.88 / 0.93 against kFixed's
+/// 0.94 / 0.87 (the peer 0.88 / 0.93); 1000 scans 0.885 / 0.996 (kFixed 0.941 / 0.977); 3000
+/// scans 0.908 / 0.997 (0.973 / 0.987); maps equal or up to 0.14 dB better. But a few large
+/// outliers in a small task shrink the spread far more than the noise they inflated, and the
+/// test then peels normal readings: 0.50 and 0.67 on the 128- and 200-scan test worlds, where
+/// kFixed keeps above 0.8; on the default scenario they differ by at most 0.03 (6F precision
+/// 0.51 against 0.48, recall 0.68 against 0.70). kFixed stays the
+/// default for that; `auf recover-peer --refit relative` runs the peer's rule.
+enum class RefitRule { kFixed, kOnceOnInliers, kReoptimise, kFixedRelative };
 
 struct AbnormalDetectionParams {
   double threshold = 1.96;           ///< On |r|: the two-sided 5 % point of a standard normal.
