@@ -135,6 +135,16 @@ TEST(AbnormalDetection, RelativeRuleScalesTheKernelWithTheSpreadOfTheReadingsKep
     for (const double residual : relative.residuals) EXPECT_GT(residual, params.threshold);
   }
   EXPECT_GT(more, 0u) << "the spread never shrank enough to flag more: the test shows nothing";
+  // Readings that are all equal once the outlier is gone have no spread to scale by.
+  std::vector<Point2d> x;
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(30, -60.0);
+  for (int i = 0; i < 30; ++i) x.emplace_back(0.5 * i, 1.0);
+  y(5) = -35.0;
+  const AbnormalDetection flat = DetectAbnormal(x, y, params);
+  ASSERT_EQ(flat.abnormal.size(), 1u);
+  EXPECT_EQ(flat.abnormal[0], 5u);
+  EXPECT_GT(flat.final_fit.noise_sigma_db, 0.0);
+  EXPECT_TRUE(std::isfinite(flat.final_fit.signal_sigma_db));
 }
 
 TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {
