@@ -200,8 +200,8 @@ TEST(ScanMatcher, TakesLargeCorrectionsOnlyFromClearMatches) {
   EXPECT_THROW(bad.Validate(), ConfigError);
 }
 
-// An 80 x 2 m corridor (its ends beyond the laser's 30 m from the middle) with 0.2 m deep,
-// 1 m wide, 0.3 m deep door recess at x = 42.5 m: only its edge pins the position along it.
+// An 80 x 2 m corridor (its ends beyond the laser's 30 m from the middle) with one door recess,
+// 1 m wide and 0.3 m deep, at x = 42.5-43.5 m: only its edges pin the position along it.
 OccupancyGrid Corridor() {
   const double res = 0.05;
   OccupancyGrid map(1640, 60, res, Pose2d{Point2d(-1, -0.5), 0}, OccupancyGrid::kUnknown);
@@ -219,7 +219,7 @@ OccupancyGrid Corridor() {
 }
 
 TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
-  // Along a bare corridor only the recess edges pin the position: a clear-looking match there
+  // Along a bare corridor only a recess's edges pin the position: a clear-looking match there
   // may not move the estimate beyond the small gate (on 3F three such matches slid it 0.5 m).
   const OccupancyGrid truth = Corridor();
   LaserParams laser;  // noise-free: range noise tilts the near walls' segments, which pins every direction a little
