@@ -162,9 +162,9 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   double scale = 1.0;
   update_posterior();
   while (true) {
-    // (Readings kept all equal: no spread to scale by, the last scale stays.)
-    if (params.refit == RefitRule::kFixedRelative && first_spread > 0 && spread(kept_y) > 0) {
-      scale = spread(kept_y) / first_spread;
+    if (params.refit == RefitRule::kFixedRelative && first_spread > 0) {
+      // Readings kept all equal: no spread to scale by, the last scale stays.
+      if (const double kept_spread = spread(kept_y); kept_spread > 0) scale = kept_spread / first_spread;
     }
     // At a training point: y - mu* = sigma_n^2 alpha, Sigma* = 2 sigma_n^2 - sigma_n^4 P_ii.
     const double sn2 = hyper.noise_sigma_db * hyper.noise_sigma_db;

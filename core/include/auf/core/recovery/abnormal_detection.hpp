@@ -6,8 +6,8 @@
 /// the GP is refitted and the test repeats until no residual exceeds it.
 ///
 /// Refit rule. kFixed (the default) and kFixedRelative keep the first fit's hyperparameters and
-/// only remove the reading from the posterior, exactly: the inverse kernel matrix without row and column j is
-/// the Schur complement P' = P_-j,-j - P_-j,j P_j,-j / P_jj, and it gives the residuals'
+/// only remove the reading from the posterior, exactly: the inverse kernel matrix without row and
+/// column j is the Schur complement P' = P_-j,-j - P_-j,j P_j,-j / P_jj, and it gives the residuals'
 /// variances directly (Sigma*_i = 2 sigma_n^2 - sigma_n^4 P_ii at a training point). The
 /// complements are kept as rank-one corrections to the first inverse, so the k-th removal costs
 /// O(n k), not the O(n^2) of a Cholesky downdate or of updating P (peer data, 3000 scans: 19
@@ -45,8 +45,8 @@ namespace auf::recovery {
 /// outliers in a small task shrink the spread far more than the noise they inflated, and the
 /// test then peels normal readings: 0.50 and 0.67 on the 128- and 200-scan test worlds, where
 /// kFixed keeps above 0.8; on the default scenario they differ by at most 0.03 (6F precision
-/// 0.51 against 0.48, recall 0.68 against 0.70). kFixed stays the
-/// default for that; `auf recover-peer --refit relative` runs the peer's rule.
+/// 0.51 against 0.48, recall 0.68 against 0.70). kFixed stays the default for that;
+/// `auf recover-peer --refit relative` runs the peer's rule.
 enum class RefitRule { kFixed, kOnceOnInliers, kReoptimise, kFixedRelative };
 
 struct AbnormalDetectionParams {
