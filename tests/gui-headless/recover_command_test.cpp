@@ -10,6 +10,7 @@
 #include "auf/core/io/peer_csv.hpp"
 #include "auf/core/rng.hpp"
 #include "auf/core/store/run_store.hpp"
+#include "cli_runner.hpp"
 #include "support/test_support.hpp"
 
 namespace auf::gui {
@@ -97,6 +98,51 @@ TEST(RecoverPeer, RunsStagesAToDOnThePeersFilesAndScoresThem) {
   // The recovered database reads back in the scans schema.
   const PeerScans recovered = ReadPeerScans(out.path() / "auf" / "recovered_db.csv", true);
   EXPECT_EQ(recovered.database.Count(Provenance::kLost), 0u);
+}
+
+// The command line's options reach the recovery: each --refit rule, --no-prev and --fixed-svr
+// through the real binary, read back from the files it writes.
+TEST(RecoverPeer, CommandLineOptionsReachTheRecovery) {
+  test::TempDir data, work;
+  WritePeerData(data.path());
+  auto run = [&](const std::string& name, const std::string& options) {
+    const std::filesystem::path out = work.path() / name;
+    const test::CommandResult r =
+        test::RunAuf("-q recover-peer " + data.path().string() + " --out " + out.string() + " " + options, work.path());
+    EXPECT_EQ(r.exit_code, 0) << options << ": " << r.err;
+    return std::pair{nlohmann::json::parse(test::ReadText(out / "quality.json")),
+                     nlohmann::json::parse(test::ReadText(out / "timings.json"))};
+  };
+  auto flagged = [](const nlohmann::json& quality) {
+    const nlohmann::json& b = quality["b_detection_measured_cells"];
+    return b["tp"].get<int>() + b["fp"].get<int>();
+  };
+  const auto [fixed, fixed_timings] = run("fixed", "");
+  const auto [fixed_again, unused] = run("fixed_again", "--refit fixed");
+  EXPECT_EQ(fixed, fixed_again);  // the default rule is `fixed`
+  // The relative rule removes what the fixed one does and then more (its residuals grow as the
+  // kept readings' spread shrinks); re-optimising after every removal peels more still.
+  const auto [relative, relative_timings] = run("relative", "--refit relative");
+  const auto [reoptimise, reoptimise_timings] = run("reoptimise", "--refit reoptimise");
+  const auto [once, once_timings] = run("once", "--refit once");
+  EXPECT_GT(flagged(relative), flagged(fixed));
+  EXPECT_GT(flagged(reoptimise), flagged(fixed));
+  EXPECT_NE(once, fixed);
+  // Without the previous day, abnormal cells take the GP prediction instead.
+  EXPECT_GT(fixed_timings["counts"]["abnormal_prev"].get<int>(), 0);
+  const auto [no_prev, no_prev_timings] = run("no_prev", "--no-prev");
+  EXPECT_EQ(no_prev_timings["counts"]["abnormal_prev"].get<int>(), 0);
+  // The peer's fixed SVR settings instead of cross-validated ones change stage (a) alone.
+  const auto [fixed_svr, fixed_svr_timings] = run("fixed_svr", "--fixed-svr");
+  EXPECT_NE(fixed_svr["a_lost_recovery"], fixed["a_lost_recovery"]);
+  EXPECT_EQ(fixed_svr["a_lost_recovery"]["all"]["count"], fixed["a_lost_recovery"]["all"]["count"]);
+  // An unknown rule is a usage error that names the option, and writes nothing.
+  const test::CommandResult bad = test::RunAuf(
+      "-q recover-peer " + data.path().string() + " --out " + (work.path() / "bad").string() + " --refit sometimes",
+      work.path());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--refit"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(work.path() / "bad"));
 }
 
 TEST(RecoverPeer, MissingFloorIsAnIoError) {

@@ -44,9 +44,11 @@ namespace {
 //   [A 0; B C]^-1 = [A^-1 0; -C^-1 B A^-1 C^-1],
 // two triangular products per level. OpenBLAS's dtrtri works column by column with
 // matrix-vector products, which on this machine kind made it the GP's slowest step; this form
-// is all matrix-matrix work and takes about half the time (measured at 64-750 rows).
+// is all matrix-matrix work and takes about half the time (measured at 64-750 rows). The
+// recursion stops at 16 rows: with 48, a 64-row block ended in two 32-row dtrtri calls, and the
+// factor-and-invert of 50-150 rows took 4-13 % longer.
 void InvertLowerInPlace(double* a, int n, int lda) {
-  constexpr int kDirect = 48;
+  constexpr int kDirect = 16;
   if (n <= kDirect) {
     int info = 0;
     dtrtri_("L", "N", &n, a, &lda, &info);
