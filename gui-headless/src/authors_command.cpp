@@ -194,7 +194,7 @@ nlohmann::json CompareWithAuthors(const AuthorsComparisonRequest& request) {
     const FingerprintMap baseline = map_of(WithNotHeardAsWeak(DatabaseFromScans(sojourn.scans, aps), survey.aps, weak), {});
     robot::TestWalk walk;
     walk.scans = test.scans;
-    localization::ParticleFilterParams pf;
+    localization::ParticleFilterParams pf = request.pf;
     pf.speed_mps = request.walk_speed_mps;
     pf.speed_sigma_mps = request.walk_speed_mps;  // from standing to twice the speed
     const std::vector<Localized> localized =

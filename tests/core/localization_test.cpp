@@ -229,6 +229,46 @@ TEST(ParticleFilter, OdometryFollowsTheMovesAndBeatsTheWalkingModel) {
   EXPECT_THROW(filter.Track(walk, t, PfLikelihood::kBayes, Rng(1), &nan_moves), InputError);
 }
 
+// With odometry the likelihood is tempered by odometry_temperature: a stretch of scans that all
+// point 4 m off the track (a map wrong over that stretch, alike from scan to scan) pulls a filter
+// that trusts its moves less away when the scans weigh less.
+TEST(ParticleFilter, OdometryTemperatureWeighsAStretchOfAlikeErrorsLess) {
+  const FingerprintMap map = MakeMap();
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  Rng rng(3);
+  std::vector<Observation> walk;
+  std::vector<double> t;
+  std::vector<Point2d> truth, moves;
+  for (int k = 0; k < 17; ++k) {
+    const Point2d p(2.0 + k, 3.0);
+    const bool wrong = k >= 6 && k < 12;
+    walk.push_back(NoisyObservation(wrong ? Point2d(p + Point2d(0, 4)) : p, 2.0, rng));
+    t.push_back(2.0 * k);
+    truth.push_back(p);
+    moves.push_back(k == 0 ? Point2d(0, 0) : Point2d(1, 0));
+  }
+  auto stretch_error = [&](const std::vector<Point2d>& estimate) {
+    double sum = 0;
+    for (int k = 6; k < 12; ++k) sum += (estimate[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>(k)]).norm();
+    return sum / 6;
+  };
+  ParticleFilterParams params;
+  params.particles = 1000;
+  const ParticleFilter tempered(localizer, nullptr, params);
+  ParticleFilterParams as_walking = params;
+  as_walking.odometry_temperature = as_walking.temperature;
+  const ParticleFilter untempered(localizer, nullptr, as_walking);
+  const double with = stretch_error(tempered.Track(walk, t, PfLikelihood::kBayes, Rng(7), &moves));
+  const double without = stretch_error(untempered.Track(walk, t, PfLikelihood::kBayes, Rng(7), &moves));
+  RecordProperty("stretch_error", std::to_string(with) + " tempered, " + std::to_string(without) + " at the walking model's");
+  EXPECT_LT(with, without - 1.0);
+  // The walking model keeps its own temperature.
+  EXPECT_EQ(tempered.Track(walk, t, PfLikelihood::kBayes, Rng(7)), untempered.Track(walk, t, PfLikelihood::kBayes, Rng(7)));
+  ParticleFilterParams bad;
+  bad.odometry_temperature = 0;
+  EXPECT_THROW(ParticleFilter(localizer, nullptr, bad), ConfigError);
+}
+
 TEST(ParticleFilter, ParticlesDoNotWalkThroughWalls) {
   // Two rooms split by a wall at x = 10 with no door. The scans say (8, 5) three times, then
   // (12, 5): without the wall the filter follows to the right room; with it the particles

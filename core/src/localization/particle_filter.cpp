@@ -21,6 +21,7 @@ void ParticleFilterParams::Validate() const {
   require(heading_sigma_rad >= 0, "heading_sigma_rad", heading_sigma_rad, "must be >= 0");
   require(position_sigma_m >= 0, "position_sigma_m", position_sigma_m, "must be >= 0");
   require(temperature > 0, "temperature", temperature, "must be > 0");
+  require(odometry_temperature > 0, "odometry_temperature", odometry_temperature, "must be > 0");
   require(knn_sigma_db > 0, "knn_sigma_db", knn_sigma_db, "must be > 0");
   require(lookup_radius_m > 0, "lookup_radius_m", lookup_radius_m, "must be > 0");
   require(lookup_cell_m > 0 && lookup_cell_m <= lookup_radius_m, "lookup_cell_m", lookup_cell_m, "must be in (0, lookup_radius_m]");
@@ -111,10 +112,11 @@ std::vector<Point2d> ParticleFilter::Track(const std::vector<Observation>& walk,
   std::vector<Point2d> out;
   if (walk.empty()) return out;
   // Per scan, the log-weight of each grid point, tempered.
+  const double temperature = displacement_m ? params_.odometry_temperature : params_.temperature;
   const Eigen::MatrixXd score = [&] {
-    if (kind == PfLikelihood::kBayes) return Eigen::MatrixXd(localizer_.BayesLogLikelihood(walk) / params_.temperature);
+    if (kind == PfLikelihood::kBayes) return Eigen::MatrixXd(localizer_.BayesLogLikelihood(walk) / temperature);
     return Eigen::MatrixXd(localizer_.KnnSquaredDistance(walk) *
-                           (-1.0 / (2 * params_.knn_sigma_db * params_.knn_sigma_db * params_.temperature)));
+                           (-1.0 / (2 * params_.knn_sigma_db * params_.knn_sigma_db * temperature)));
   }();
   const std::vector<Point2d>& points = localizer_.points_m();
   const auto n = static_cast<std::size_t>(params_.particles);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "auf/core/localization/particle_filter.hpp"
 #include "auf/core/recovery/signal_recovery.hpp"
 
 namespace auf::gui {
@@ -33,6 +34,8 @@ struct AuthorsComparisonRequest {
   /// The particle filter follows the test walk's logged displacements between scans (the
   /// robot's odometry, which the authors' particle_fusion fuses) instead of the walking model.
   bool pf_odometry = false;
+  /// The particle filter's other settings (its walking speed and spread come from walk_speed_mps).
+  localization::ParticleFilterParams pf;
   /// The survey's readings were measured this long before their time stamps (the authors' phone
   /// delivers a scan about 5 s late): each takes the log's own pose at t - latency for recovery
   /// and the maps. The test walk keeps its logged poses, the truth the authors scored against.

@@ -9,7 +9,7 @@
 /// take the scan's worst value), Bayes' log-likelihood or the KNN distance as
 /// exp(-d^2 / (2 knn_sigma_db^2)), both divided by `temperature` (the AP-bands of a scan are
 /// not independent: they share the phone, the body and the shadowing, so the raw product is
-/// overconfident). Low-variance (systematic) resampling when the effective sample size drops
+/// overconfident), or by `odometry_temperature` when the particles follow odometry. Low-variance (systematic) resampling when the effective sample size drops
 /// below resample_ess_fraction. The first scan draws the particles from its posterior over the
 /// grid points, and after each resampling injection_fraction of them are redrawn from the
 /// current scan's posterior. The estimate is the particles' weighted mean after each update.
@@ -43,10 +43,22 @@ struct ParticleFilterParams {
   /// With odometry (Track's displacements): each step moves a particle by the measured
   /// displacement, rotated by the particle's own heading error (a random walk of
   /// odometry_heading_sigma_rad per step, as a gyro or wheel odometry drifts), plus Gaussian
-  /// noise of odometry_sigma_fraction of the step's length and odometry_sigma_m.
-  double odometry_sigma_fraction = 0.1;
-  double odometry_sigma_m = 0.1;
-  double odometry_heading_sigma_rad = 0.03;
+  /// noise of odometry_sigma_fraction of the step's length and odometry_sigma_m: a robot's
+  /// odometry over the 1-2 m between two scans (a P3-DX's wheels are good to 1-2 % on a short
+  /// walk; logged laser-localized poses, as in the AuF authors' test walks, to centimetres).
+  double odometry_sigma_fraction = 0.02;
+  double odometry_sigma_m = 0.03;
+  double odometry_heading_sigma_rad = 0.01;
+  /// Likelihood tempering with odometry, in place of `temperature`. A tight motion model makes
+  /// the filter compound many scans along one stretch of the map, and a map's errors there are
+  /// alike from scan to scan (one survey pass made them), so they are not independent evidence.
+  /// Chosen on the AuF authors' 3F_square and 3F_corridor walks and checked on the corridor's
+  /// second walk (test2), Bayes + PF mean on the lost-recovered map: 0.89 / 3.62 / 3.40 m at 8,
+  /// against 1.23 / 4.41 / 4.65 m at 2 (the walking model's) and 0.58 / 3.03 / 3.05 m at 16, where
+  /// the square's largest error grew (4.4 m at 8, 5.7 m at 16, 7.2 m at 32): the filter then
+  /// keeps its first fix and dead-reckons. The old odometry noise (10 % + 0.1 m, 0.03 rad per step)
+  /// with temperature 2 gave 1.29 / 4.39 / 4.79 m.
+  double odometry_temperature = 8.0;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
 
