@@ -161,6 +161,34 @@ TEST(SegmentationEvaluation, PerfectSegmentationScoresOneAndAMergeScoresLess) {
   EXPECT_DOUBLE_EQ(worse.recall_mean, 1.0);
 }
 
+TEST(SegmentationEvaluation, GroundTruthSpecksNoSegmentReachesAreNotScored) {
+  // ipa GT images carry white specks outside the walls (Freiburg101_scan has six, 9-110 px, by
+  // its doors). Only cells labelled in both images count, so a speck no segment reaches is no
+  // room for the MCC; a speck a segment does reach is one, matched or unmatched.
+  const OccupancyGrid map = CorridorWithRooms(0.05);
+  const GridGeometry geometry{map.width_cells(), map.height_cells(), 0.05, map.origin().position_m};
+  RasterImage image = GroundTruthImage(map);
+  const SegmentationScores clean = EvaluateSegmentation(GroundTruthFromImage(image, geometry).ipa_rooms,
+                                                        GroundTruthFromImage(image, geometry));
+  // A 6x2 px white speck in the outer wall below the corridor (grid rows 0-1 of the wall's 0-3,
+  // so not touching the corridor's white).
+  for (int y = image.height_px - 2; y < image.height_px; ++y) {
+    for (int x = 40; x < 46; ++x) image.pixels[static_cast<std::size_t>(y) * image.width_px + x] = 255;
+  }
+  const GroundTruth specked = GroundTruthFromImage(image, geometry);
+  const SegmentationScores ours = EvaluateSegmentation(SegmentMap(map).regions, specked);
+  EXPECT_GT(ours.mcc, 0.95);
+  EXPECT_EQ(ours.matched, 4);
+  EXPECT_NEAR(EvaluateSegmentation(GroundTruthFromImage(GroundTruthImage(map), geometry).ipa_rooms, specked).mcc,
+              clean.mcc, 1e-12);
+  // A segment that labels the speck's cells makes it a room of the score again.
+  RegionLabels reaching = SegmentMap(map).regions;
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 40; c < 46; ++c) reaching.labels[static_cast<std::size_t>(r) * geometry.width_cells + c] = 99;
+  }
+  EXPECT_EQ(EvaluateSegmentation(reaching, specked).matched, 5);
+}
+
 TEST(SegmentationEvaluation, ColourGroundTruthDropsStrayColoursAndAlignsSizes) {
   // Two flat colour rooms, a stray anti-aliased colour of 20 px, and the image 1 px wider and
   // taller than the grid (ROSE2's GTs): aligned at the top-left corner and cropped.

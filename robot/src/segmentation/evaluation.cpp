@@ -188,8 +188,10 @@ SegmentationScores EvaluateSegmentation(const RegionLabels& segments, const Grou
     std::map<int, std::int64_t> segment_size, room_size;
     std::int64_t total = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      // A GT room exists for the score only through its cells a segment also labels (the
+      // reference's compareImagesUnbiased collects both sides from those cells alone): the
+      // white specks a GT image has outside the walls, which no segment reaches, add nothing.
       const int s = segments.labels[i], g = truth.mcc_rooms.labels[i];
-      if (g) room_size.emplace(g, 0);
       if (!s || !g) continue;
       ++overlap[{s, g}];
       ++segment_size[s];

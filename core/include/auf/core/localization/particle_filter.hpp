@@ -53,11 +53,11 @@ struct ParticleFilterParams {
   /// the filter compound many scans along one stretch of the map, and a map's errors there are
   /// alike from scan to scan (one survey pass made them), so they are not independent evidence.
   /// Chosen on the AuF authors' 3F_square and 3F_corridor walks and checked on the corridor's
-  /// second walk (test2), Bayes + PF mean on the lost-recovered map: 0.89 / 3.62 / 3.40 m at 8,
-  /// against 1.23 / 4.41 / 4.65 m at 2 (the walking model's) and 0.58 / 3.03 / 3.05 m at 16, where
-  /// the square's largest error grew (4.4 m at 8, 5.7 m at 16, 7.2 m at 32): the filter then
-  /// keeps its first fix and dead-reckons. The old odometry noise (10 % + 0.1 m, 0.03 rad per step)
-  /// with temperature 2 gave 1.29 / 4.39 / 4.79 m.
+  /// second walk (test2), Bayes + PF mean on the lost-recovered map: 0.85 / 3.47 / 3.49 m at 8,
+  /// against 1.33 / 4.23 / 4.58 m at 2 (the walking model's), 1.06 / 3.89 / 4.23 m at 4 and
+  /// 0.62 / 2.70 / 2.99 m at 16, where the square's largest error grew from 4.4 to 5.7 m: the
+  /// filter then keeps its first fix and dead-reckons. The old odometry noise (10 % + 0.1 m,
+  /// 0.03 rad per step) with temperature 2 gave 1.33 / 4.29 / 4.81 m.
   double odometry_temperature = 8.0;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };

@@ -56,18 +56,17 @@ struct AbnormalDetectionParams {
   RefitRule refit = RefitRule::kFixed;
   /// The first fit (and the re-optimisations): extra starts only when the first ends on a bound
   /// or does not converge (on the peer's data they never changed a flag), and ML-II on the
-  /// composite likelihood of spatially compact blocks of at most 64 readings. Peer data, 3000
-  /// scans (750 readings per task): blocks of 100 gave precision 0.973 / recall 0.987 against
-  /// 0.977 / 0.988 with exact ML-II on 400 readings, 2.5x faster; an evenly strided subsample
-  /// of 100 instead lost precision (0.82), as the fit then sees a seventh of the data. Blocks of
-  /// 64 against 100 (with the map's, SignalRecoveryParams::map_max_fit_points): 0.971 / 0.988 at
-  /// 3000 scans, 0.944 / 0.979 at 1000 (0.941 / 0.977), 0.936 / 0.881 at 300 over five seeds
-  /// (0.941 / 0.876); stages (a)-(d) 16 % faster at 1000 scans. Blocks of 50 cost the map more
-  /// (3000 scans: 0.494 dB at 2.4 GHz, against 0.483 with 64 and the peer's 0.484).
+  /// composite likelihood of spatially compact blocks of at most 100 readings. Peer data, 3000
+  /// scans (750 readings per task): precision 0.973 / recall 0.987 against 0.977 / 0.988 with
+  /// exact ML-II on 400 readings, 2.5x faster; an evenly strided subsample of 100 instead lost
+  /// precision (0.82), as the fit then sees a seventh of the data. Blocks of 64 (with the map's,
+  /// SignalRecoveryParams::map_max_fit_points) were 16 % faster at 1000 peer scans at equal
+  /// quality there, but on the default scenario, whose walls and 1 m multipath make the field
+  /// rougher, 6F's precision fell from 0.51 to 0.43 and the maps got 0.1-0.2 dB worse.
   gp::FitParams fit = [] {
     gp::FitParams p;
     p.restarts_only_if_doubtful = true;
-    p.max_fit_points = 64;
+    p.max_fit_points = 100;
     return p;
   }();
   void Validate() const;             ///< Throws ConfigError naming the field.

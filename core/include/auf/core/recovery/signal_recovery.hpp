@@ -50,10 +50,7 @@ struct SignalRecoveryParams {
   AbnormalDetectionParams abnormal;
   double match_radius_m = 1.0;
   bool map_reoptimise = true;
-  /// With map_reoptimise: ML-II's likelihood blocks (gp::FitParams::max_fit_points). Peer data,
-  /// map RMSE at 2.4 GHz with 64 (against 100; the peer): 0.749 dB at 1000 scans (0.739; 0.773),
-  /// 0.483 dB at 3000 (0.469; 0.484), for a third less time in stage (d).
-  int map_max_fit_points = 64;
+  int map_max_fit_points = 100;  ///< With map_reoptimise: ML-II's likelihood blocks (gp::FitParams::max_fit_points).
   double border_margin_m = 1.6;
   /// The map also fits the readings at the weak value (lost on both bands, or never recovered):
   /// off, they are left out (a lost reading says nothing of the signal there); on, they enter as
