@@ -58,8 +58,9 @@ void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
 // Discovery of a default floor: wall time of the simulation, and the quality figures the issue
 // asks for (simulated exploration time, cell accuracies, pose error), per exploration seed. One
 // run decides little: a single false match or drift sets a run's wall figure, so the defaults
-// are judged on the seeds together (1-6: fresh seeds; 7, 11 and 23 were those the earlier
-// defaults were chosen on, and on them any change looked worse).
+// are judged on the seeds together (1-6; 7, 11 and 23 were those the earliest defaults were
+// chosen on, and on them any change looked worse; 7-10 served once for a check of the version
+// before the odometry calibration against this one, README).
 void BM_DiscoverDefaultFloor(benchmark::State& state) {
   const auf::ScenarioParams scenario = auf::DefaultScenario();
   const int index = static_cast<int>(state.range(0));
@@ -78,6 +79,8 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   state.counters["wall_cell_accuracy"] = result.agreement.wall_cell_accuracy;
   state.counters["pose_error_mean_m"] = result.pose_error_mean_m;
   state.counters["complete"] = result.complete ? 1 : 0;
+  state.counters["odometry_scale"] = result.odometry_scale;
+  state.counters["calibration_stretches"] = result.calibration_stretches;
 }
 
 BENCHMARK_CAPTURE(BM_FreeSpaceImage, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -27,6 +27,27 @@ OccupancyGrid Hall() {
   return map;
 }
 
+// Two 4 x 8 m rooms joined by a bare 16 m corridor 2 m wide, a 1 m unknown margin: along the
+// corridor only its ends pin the position.
+OccupancyGrid Dumbbell() {
+  const double res = 0.05;
+  OccupancyGrid map(520, 200, res, Pose2d{Point2d(-1, -1), 0}, OccupancyGrid::kUnknown);
+  auto inside = [](const Point2d& p) {
+    const bool room = (p.x() > 0 && p.x() < 4) || (p.x() > 20 && p.x() < 24);
+    return p.x() > 0 && p.x() < 24 && ((room && p.y() > 0 && p.y() < 8) || (p.y() > 3 && p.y() < 5));
+  };
+  for (int r = 0; r < 200; ++r) {
+    for (int c = 0; c < 520; ++c) {
+      const Point2d p = map.CellCenter({c, r});
+      bool wall = false;
+      for (const Point2d& d : {Point2d(0.1, 0), Point2d(-0.1, 0), Point2d(0, 0.1), Point2d(0, -0.1)}) wall = wall || inside(p + d);
+      if (inside(p)) map.at({c, r}) = OccupancyGrid::kFree;
+      else if (wall) map.at({c, r}) = OccupancyGrid::kOccupied;
+    }
+  }
+  return map;
+}
+
 TEST(Laser, RangesMatchTheGeometryWithinTheNoise) {
   const OccupancyGrid map = Hall();
   LaserParams params;
@@ -220,7 +241,9 @@ OccupancyGrid Corridor() {
 
 TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   // Along a bare corridor only a recess's edges pin the position: a clear-looking match there
-  // may not move the estimate beyond the small gate (on 3F three such matches slid it 0.5 m).
+  // may not move the estimate beyond the small gate (on 3F three such matches slid it 0.5 m):
+  // the relocalisation check rejects it. With degenerate_min_points the degenerate direction is
+  // dropped instead, the odometry kept along the corridor.
   const OccupancyGrid truth = Corridor();
   LaserParams laser;  // noise-free: range noise tilts the near walls' segments, which pins every direction a little
   laser.noise_near_m = laser.noise_far_m = 0;
@@ -231,11 +254,18 @@ TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   const std::vector<Point2d> points = EndPoints(SimulateLaserScan(truth, at, laser, rng), laser);
   const Pose2d guess{at.position_m + Point2d(0.12, 0.0), at.yaw_rad};
   const ScanMatchParams defaults;
-  const ScanMatch along = MatchScan(walls, points, guess, defaults);
-  EXPECT_LT(along.points_along_correction, defaults.relocalize_min_points_along);
-  EXPECT_FALSE(along.accepted);
-  EXPECT_EQ(along.pose.position_m, guess.position_m);
-  ScanMatchParams unchecked;
+  ScanMatchParams remap;
+  remap.degenerate_min_points = 15;
+  const ScanMatch along = MatchScan(walls, points, guess, remap);
+  EXPECT_LT(along.points_weakest, remap.degenerate_min_points);
+  EXPECT_NEAR(along.pose.position_m.x(), guess.position_m.x(), 1e-3);
+  EXPECT_NEAR(along.pose.position_m.y(), at.position_m.y(), 0.02);
+  const ScanMatchParams no_remap = defaults;
+  const ScanMatch checked = MatchScan(walls, points, guess, no_remap);
+  EXPECT_LT(checked.points_along_correction, defaults.relocalize_min_points_along);
+  EXPECT_FALSE(checked.accepted);
+  EXPECT_EQ(checked.pose.position_m, guess.position_m);
+  ScanMatchParams unchecked = no_remap;
   unchecked.relocalize_min_points_along = 0;
   const ScanMatch slid = MatchScan(walls, points, guess, unchecked);
   ASSERT_TRUE(slid.accepted) << "without the check the match is clear: the test shows nothing";
@@ -251,6 +281,8 @@ TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   EXPECT_LT((pinned.pose.position_m - in_hall.position_m).norm(), 0.01);
   unchecked.relocalize_min_points_along = -1;
   EXPECT_THROW(unchecked.Validate(), ConfigError);
+  remap.degenerate_min_points = -1;
+  EXPECT_THROW(remap.Validate(), ConfigError);
 }
 
 TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
@@ -268,6 +300,27 @@ TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   // Deterministic.
   Rng again(11);
   EXPECT_EQ(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, DiscoveryParams{}, again).map.cells(), result.map.cells());
+}
+
+TEST(MapDiscovery, LearnsHowLongItsOdometryReads) {
+  // Odometry 5 % long and otherwise noise-free: straight stretches between pinning matches that
+  // end where the laser had looked from their start (the corridor, between the rooms) teach the
+  // robot the scale (a weak prior here, as there are few).
+  const OccupancyGrid truth = Dumbbell();
+  DiscoveryParams params;
+  params.odometry = OdometryParams{0, 0, 0, 0, 0.05, 0};
+  params.calibration_prior_m = 1.0;
+  Rng rng(11);
+  const DiscoveryResult learned = DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, rng);
+  EXPECT_GT(learned.calibration_stretches, 0);
+  EXPECT_NEAR(learned.odometry_scale, 1 / 1.05, 0.01);
+  params.calibrate_odometry = false;
+  Rng again(11);
+  const DiscoveryResult fixed = DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, again);
+  EXPECT_EQ(fixed.odometry_scale, 1.0);
+  EXPECT_EQ(fixed.calibration_stretches, 0);
+  params.calibration_prior_m = 0;
+  EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, again), ConfigError);
 }
 
 TEST(MapDiscovery, RejectsAStartInAWallAndBadParams) {

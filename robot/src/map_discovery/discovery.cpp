@@ -44,6 +44,9 @@ void DiscoveryParams::Validate() const {
   require(icp_max_shift_m > 0, "icp_max_shift_m", icp_max_shift_m, "must be > 0");
   require(icp_max_turn_rad > 0, "icp_max_turn_rad", icp_max_turn_rad, "must be > 0");
   matching.Validate();
+  require(calibration_min_stretch_m > 0, "calibration_min_stretch_m", calibration_min_stretch_m, "must be > 0");
+  require(calibration_min_points >= 0, "calibration_min_points", calibration_min_points, "must be >= 0");
+  require(calibration_prior_m > 0, "calibration_prior_m", calibration_prior_m, "must be > 0");
   require(gate_growth_m_per_m >= 0 && gate_growth_rad_per_m >= 0, "gate_growth_m_per_m", gate_growth_m_per_m,
           "gate growth must be >= 0");
 }
@@ -109,8 +112,25 @@ class LogOddsGrid {
         origin_(like.origin().position_m), params_(params), cells_(static_cast<std::size_t>(w_) * h_, 0.0f),
         hit_sum_(cells_.size(), Point2d::Zero()), hits_(cells_.size(), 0) {}
 
+  /// Records, per `cell_m` cell, the index of the first scan whose beams crossed or ended in it
+  /// (Integrate's `scan_index`).
+  void TrackFirstSeen(double cell_m) {
+    seen_factor_ = std::max(1, static_cast<int>(std::lround(cell_m / res_)));
+    seen_w_ = (w_ + seen_factor_ - 1) / seen_factor_;
+    first_seen_.assign(static_cast<std::size_t>(seen_w_) * ((h_ + seen_factor_ - 1) / seen_factor_), -1);
+  }
+  /// The first scan that saw the cell around `p`, or -1 (never seen, outside, or not tracked).
+  int FirstSeen(const Point2d& p) const {
+    if (first_seen_.empty()) return -1;
+    const int c = static_cast<int>(std::floor((p.x() - origin_.x()) / res_));
+    const int r = static_cast<int>(std::floor((p.y() - origin_.y()) / res_));
+    if (c < 0 || r < 0 || c >= w_ || r >= h_) return -1;
+    return first_seen_[static_cast<std::size_t>(r / seen_factor_) * seen_w_ + c / seen_factor_];
+  }
+
   // Beams of `scan` from `pose`; returns nothing, updates the cells each beam crosses.
-  void Integrate(const LaserScan& scan, const Pose2d& pose) {
+  void Integrate(const LaserScan& scan, const Pose2d& pose, int scan_index = 0) {
+    scan_index_ = scan_index;
     const double x0 = (pose.position_m.x() - origin_.x()) / res_, y0 = (pose.position_m.y() - origin_.y()) / res_;
     const double step = params_.laser.AngleStepRad();
     for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(params_.mapping_beam_stride)) {
@@ -151,6 +171,10 @@ class LogOddsGrid {
  private:
   void Add(int c, int r, float delta) {
     if (c < 0 || r < 0 || c >= w_ || r >= h_) return;
+    if (!first_seen_.empty()) {
+      int& seen = first_seen_[static_cast<std::size_t>(r / seen_factor_) * seen_w_ + c / seen_factor_];
+      if (seen < 0) seen = scan_index_;
+    }
     float& v = cells_[static_cast<std::size_t>(r) * w_ + c];
     v = std::clamp(v + delta, -static_cast<float>(params_.log_odds_limit), static_cast<float>(params_.log_odds_limit));
   }
@@ -182,6 +206,8 @@ class LogOddsGrid {
   std::vector<float> cells_;
   std::vector<Point2d> hit_sum_;
   std::vector<std::uint32_t> hits_;
+  std::vector<int> first_seen_;
+  int seen_factor_ = 1, seen_w_ = 0, scan_index_ = 0;
 };
 
 // Scan endpoints in the map frame for a pose.
@@ -409,7 +435,8 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
                 truth.resolution_m() * Point2d(truth.width_cells(), truth.height_cells()));
   DiscoveryResult result;
   Pose2d true_pose = start, estimate = start, odometry = start;
-  Pose2d last_scan_true = start;
+  Pose2d last_scan_odometry = start;  // the robot's own reading of where it last scanned
+  double odometry_travel_m = 0;       // its own reading of the distance it has driven
   double t = 0;
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setMaxCorrespondenceDistance(params.icp_max_correspondence_m);
@@ -421,7 +448,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       pcl::make_shared<pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ>>());
   const double res = truth.resolution_m();
   double pose_error_sum = 0;
-  double unmatched_m = 0;  // travel since the last accepted scan match
+  double unmatched_m = 0;  // travel since the last accepted scan match (by the odometry)
   // Planning cells the robot has come close to (in its own estimate), and where it bumped.
   const CoarseLattice lattice(truth, params.planning_cell_m);
   std::vector<std::uint8_t> visited(lattice.size(), 0);
@@ -448,6 +475,36 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     }
   };
 
+  // Odometry calibration (DiscoveryParams::calibrate_odometry): the last match that pinned the
+  // position in every direction, and the scan at which each 1 m cell was first seen.
+  double odometry_scale = 1, stretch_map_m = 0, stretch_odometry_m = 0;
+  bool pinned = false;
+  Pose2d pinned_estimate, pinned_odometry;
+  double pinned_travel_m = 0;
+  int pinned_scan = 0;
+  if (params.calibrate_odometry) grid.TrackFirstSeen(1.0);
+  auto learn_scale = [&]() {
+    if (pinned) {
+      const double odometry_m = (odometry.position_m - pinned_odometry.position_m).norm();
+      const double path_m = odometry_travel_m - pinned_travel_m;
+      // Where the stretch ends was in the laser's view before it began: the walls there were
+      // placed by the laser's ranges from the start, not by this stretch's odometry.
+      const int first = grid.FirstSeen(estimate.position_m);
+      if (odometry_m >= params.calibration_min_stretch_m && odometry_m >= 0.98 * path_m && first >= 0 &&
+          first < pinned_scan) {
+        stretch_map_m += (estimate.position_m - pinned_estimate.position_m).norm();
+        stretch_odometry_m += odometry_m;
+        ++result.calibration_stretches;
+        odometry_scale = (stretch_map_m + params.calibration_prior_m) / (stretch_odometry_m + params.calibration_prior_m);
+      }
+    }
+    pinned = true;
+    pinned_estimate = estimate;
+    pinned_odometry = odometry;
+    pinned_travel_m = odometry_travel_m;
+    pinned_scan = result.scans_mapped;
+  };
+
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
     if (params.matcher == ScanMatcher::kWallSegments && result.scans_mapped > 0) {
@@ -469,6 +526,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
         estimate = match.pose;
         ++result.matches_accepted;
         unmatched_m = 0;
+        if (params.calibrate_odometry && match.points_weakest >= params.calibration_min_points) learn_scale();
       }
     }
     if (params.matcher == ScanMatcher::kPclIcp && result.scans_mapped > 0) {
@@ -525,7 +583,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
         }
       }
     }
-    grid.Integrate(scan, estimate);
+    grid.Integrate(scan, estimate, result.scans_mapped);
     AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
                      params.mapping_beam_stride);
     ++result.scans_mapped;
@@ -536,7 +594,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     const double error = (estimate.position_m - true_pose.position_m).norm();
     pose_error_sum += error;
     result.pose_error_max_m = std::max(result.pose_error_max_m, error);
-    last_scan_true = true_pose;
+    last_scan_odometry = odometry;
   };
 
   // One control step toward `goal` (map frame, estimated): turn in place when far off heading.
@@ -559,14 +617,20 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       return false;
     }
     const Pose2d odometry_next = SampleOdometry(true_pose, next, odometry, params.odometry, odometry_rng);
-    estimate = Compose(estimate, Between(odometry, odometry_next));
+    Pose2d moved = Between(odometry, odometry_next);
+    moved.position_m *= odometry_scale;
+    estimate = Compose(estimate, moved);
+    // What the robot decides from (the gate's growth, when to scan, when to replan) is its own
+    // odometry's reading of the motion, never the true one.
+    const double moved_m = (odometry_next.position_m - odometry.position_m).norm();
     odometry = odometry_next;
     result.path_length_m += (next.position_m - true_pose.position_m).norm();
-    unmatched_m += (next.position_m - true_pose.position_m).norm();
+    odometry_travel_m += moved_m;
+    unmatched_m += moved_m;
     true_pose = next;
     t += dt;
-    if ((true_pose.position_m - last_scan_true.position_m).norm() >= params.scan_every_m ||
-        std::abs(WrapAngle(true_pose.yaw_rad - last_scan_true.yaw_rad)) >= params.scan_every_rad) {
+    if ((odometry.position_m - last_scan_odometry.position_m).norm() >= params.scan_every_m ||
+        std::abs(WrapAngle(odometry.yaw_rad - last_scan_odometry.yaw_rad)) >= params.scan_every_rad) {
       map_scan();
     }
     return true;
@@ -597,7 +661,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       break;
     }
     // Follow the path for replan_every_m, or to its end.
-    const double travelled_at_start = result.path_length_m;
+    const double travelled_at_start = odometry_travel_m;
     bool blocked = false;
     for (std::size_t k = path.size() > 1 ? 1 : 0; k < path.size() && !blocked; ++k) {
       int steps = 0;
@@ -607,7 +671,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
           break;
         }
       }
-      if (result.path_length_m - travelled_at_start >= params.replan_every_m) break;
+      if (odometry_travel_m - travelled_at_start >= params.replan_every_m) break;
     }
     if (!blocked) {
       failures = 0;
@@ -626,6 +690,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   result.agreement = CompareMaps(result.map, truth);
   result.pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
+  result.odometry_scale = odometry_scale;
   return result;
 }
 

@@ -26,6 +26,7 @@ void ScanMatchParams::Validate() const {
   require(search_yaw_rad >= 0 && search_yaw_step_rad > 0, "search_yaw_rad", search_yaw_rad,
           "must be >= 0 with a step > 0");
   require(iterations >= 1, "iterations", iterations, "must be >= 1");
+  require(degenerate_min_points >= 0, "degenerate_min_points", degenerate_min_points, "must be >= 0");
   require(max_correction_m > 0, "max_correction_m", max_correction_m, "must be > 0");
   require(max_correction_rad > 0, "max_correction_rad", max_correction_rad, "must be > 0");
   require(relocalize_max_m >= 0, "relocalize_max_m", relocalize_max_m, "must be >= 0");
@@ -210,15 +211,32 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
   }
   out.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points_robot.size());
   out.rms_m = inliers ? std::sqrt(squared_sum / inliers) : 0.0;
-  const Point2d correction = Point2d(x(0), x(1)) - guess.position_m;
-  const double shift = correction.norm();
+  Point2d correction = Point2d(x(0), x(1)) - guess.position_m;
   // How firmly the walls pin the position along the correction, in end points (the data's
   // information along it, the heading marginalised out, times point_sigma_m^2): a bare corridor
   // pins the position across it firmly but along it only by its few door frames.
-  if (shift > 0 && data_information(2, 2) > 0) {
-    const Eigen::Matrix2d position = data_information.topLeftCorner<2, 2>() - data_information.topRightCorner<2, 1>() *
-                                                                                  data_information.bottomLeftCorner<1, 2>() /
-                                                                                  data_information(2, 2);
+  Eigen::Matrix2d position = Eigen::Matrix2d::Zero();
+  if (data_information(2, 2) > 0) {
+    position = data_information.topLeftCorner<2, 2>() -
+               data_information.topRightCorner<2, 1>() * data_information.bottomLeftCorner<1, 2>() / data_information(2, 2);
+    // The smaller eigenvalue of the symmetric 2 x 2 information, and its direction.
+    const double mean = 0.5 * (position(0, 0) + position(1, 1)), half = 0.5 * (position(0, 0) - position(1, 1));
+    const double root = std::sqrt(half * half + position(0, 1) * position(0, 1));
+    out.points_weakest = (mean - root) / wp;
+    // Degenerate direction (Zhang et al., ICRA 2016): where the walls pin the position by fewer
+    // than degenerate_min_points, the correction along it is dropped and the odometry kept.
+    if (out.points_weakest < params.degenerate_min_points) {
+      Eigen::Vector2d weak = std::abs(position(0, 1)) > 1e-12 * (std::abs(mean) + 1)
+                                 ? Eigen::Vector2d(position(0, 1), mean - root - position(0, 0))
+                                 : (position(0, 0) <= position(1, 1) ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
+      weak.normalize();
+      correction -= weak * weak.dot(correction);
+      x(0) = guess.position_m.x() + correction.x();
+      x(1) = guess.position_m.y() + correction.y();
+    }
+  }
+  const double shift = correction.norm();
+  if (shift > 0) {
     const Eigen::Vector2d u(correction.x() / shift, correction.y() / shift);
     out.points_along_correction = u.dot(position * u) / wp;
   }

@@ -62,6 +62,23 @@ struct DiscoveryParams {
   /// the last accepted match, as the odometry drifts; without it one rejection leads to the next.
   double gate_growth_m_per_m = 0.05;
   double gate_growth_rad_per_m = 0.02;
+  /// Odometry calibration: the robot learns how long its odometry reads (the P3-DX model's 1 %
+  /// scale error is the drift a bare corridor cannot correct, as its walls pin the position
+  /// across it but not along it). A sample is a straight stretch (chord >= 98 % of the odometry's
+  /// path) of at least calibration_min_stretch_m between two matches that pin the position in
+  /// every direction (ScanMatch::points_weakest >= calibration_min_points), ending where the
+  /// laser had looked before the stretch began (so the walls that pin its end were placed by the
+  /// laser's ranges, not by the stretch's own odometry, which would tell nothing):
+  /// scale = (map length + prior) / (odometry length + prior), the prior calibration_prior_m of
+  /// stretch at scale 1. The estimate then moves by the odometry's translation times the scale
+  /// (kWallSegments). Default floors, seeds 1-10: learned 0.984-0.999 (truth 1 / 1.01) from
+  /// 21-42 stretches per run. Seeds 1-6 each: walls right 0.45 -> 0.70 (3F) and 0.63 -> 0.64
+  /// (6F), and on the 3F runs without a slide the mean pose error fell to 0.03-0.12 m
+  /// (0.11-0.15 m without).
+  bool calibrate_odometry = true;
+  double calibration_min_stretch_m = 3.0;
+  double calibration_min_points = 40.0;
+  double calibration_prior_m = 20.0;
   // For kPclIcp:
   double icp_max_correspondence_m = 0.5;
   int icp_iterations = 25;
@@ -97,6 +114,8 @@ struct DiscoveryResult {
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.
   double pose_error_max_m = 0;
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
+  double odometry_scale = 1;            ///< Learned odometry translation scale (DiscoveryParams::calibrate_odometry).
+  int calibration_stretches = 0;        ///< Stretches it was learned from.
 };
 
 /// Where the default floors' exploration starts: the centre of the plan's first corridor or

@@ -33,6 +33,14 @@ struct ScanMatchParams {
   double search_xy_step_m = 0.05;
   int iterations = 15;                  ///< Gauss-Newton iterations at most.
   double min_inlier_fraction = 0.35;    ///< Fewer matched points: the match is rejected.
+  /// A position direction the walls pin by fewer end points than this (information times
+  /// point_sigma_m^2, the heading marginalised) is degenerate: the correction along it is
+  /// dropped and the odometry's guess kept there (solution remapping, Zhang, Kaess and Singh,
+  /// ICRA 2016). Off by default. On 6F seed 2 a corridor into the open square, pinned along by
+  /// 3-10 points, took 5-12 cm along-track corrections scan after scan and slid the estimate
+  /// 0.9 m in 10 m; at 15 points that slide and another went (6F walls right 0.64 -> 0.69 over
+  /// seeds 1-6), but 3F's corridors lost their door frames' along-track pull (3F 0.70 -> 0.55).
+  double degenerate_min_points = 0.0;
   /// Corrections beyond these are rejected as false matches (a corridor's repeated doors can pull
   /// a scan by a door pitch). One scan's odometry error is about 1.5 cm and 0.02 rad (1 sigma):
   /// 0.06 m is 4 sigma; the heading gate matches the search.
@@ -109,6 +117,7 @@ struct ScanMatch {
   double inlier_fraction = 0;    ///< Matched end points within outlier_m of a wall.
   double rms_m = 0;              ///< RMS distance of the inliers to the wall surfaces.
   double points_along_correction = 0;  ///< How firmly the walls pin the correction's direction, in end points.
+  double points_weakest = 0;     ///< ...and the position's least pinned direction, in end points.
   int iterations = 0;
 };
 
