@@ -256,10 +256,13 @@ TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   const ScanMatchParams defaults;
   ScanMatchParams remap;
   remap.degenerate_min_points = 15;
-  const ScanMatch along = MatchScan(walls, points, guess, remap);
+  // Off along and across: the across part is taken, the along part dropped.
+  const Pose2d skewed{guess.position_m + Point2d(0.0, 0.04), guess.yaw_rad};
+  const ScanMatch along = MatchScan(walls, points, skewed, remap);
   EXPECT_LT(along.points_weakest, remap.degenerate_min_points);
-  EXPECT_NEAR(along.pose.position_m.x(), guess.position_m.x(), 1e-3);
-  EXPECT_NEAR(along.pose.position_m.y(), at.position_m.y(), 0.02);
+  ASSERT_TRUE(along.accepted);
+  EXPECT_NEAR(along.pose.position_m.x(), skewed.position_m.x(), 1e-3);
+  EXPECT_NEAR(along.pose.position_m.y(), at.position_m.y(), 0.01);
   const ScanMatchParams no_remap = defaults;
   const ScanMatch checked = MatchScan(walls, points, guess, no_remap);
   EXPECT_LT(checked.points_along_correction, defaults.relocalize_min_points_along);
@@ -319,6 +322,8 @@ TEST(MapDiscovery, LearnsHowLongItsOdometryReads) {
   const DiscoveryResult fixed = DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, again);
   EXPECT_EQ(fixed.odometry_scale, 1.0);
   EXPECT_EQ(fixed.calibration_stretches, 0);
+  // The learned scale is applied: the odometry's predictions need smaller corrections.
+  EXPECT_LT(learned.match_correction_mean_m, fixed.match_correction_mean_m);
   params.calibration_prior_m = 0;
   EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, again), ConfigError);
 }

@@ -115,9 +115,14 @@ class LogOddsGrid {
   /// Records, per `cell_m` cell, the index of the first scan whose beams crossed or ended in it
   /// (Integrate's `scan_index`).
   void TrackFirstSeen(double cell_m) {
-    seen_factor_ = std::max(1, static_cast<int>(std::lround(cell_m / res_)));
-    seen_w_ = (w_ + seen_factor_ - 1) / seen_factor_;
-    first_seen_.assign(static_cast<std::size_t>(seen_w_) * ((h_ + seen_factor_ - 1) / seen_factor_), -1);
+    const int factor = std::max(1, static_cast<int>(std::lround(cell_m / res_)));
+    const int seen_w = (w_ + factor - 1) / factor;
+    // Per fine column and row, its part of the coarse index (Add runs for every traced cell).
+    seen_column_.resize(static_cast<std::size_t>(w_));
+    seen_row_.resize(static_cast<std::size_t>(h_));
+    for (int c = 0; c < w_; ++c) seen_column_[static_cast<std::size_t>(c)] = c / factor;
+    for (int r = 0; r < h_; ++r) seen_row_[static_cast<std::size_t>(r)] = (r / factor) * seen_w;
+    first_seen_.assign(static_cast<std::size_t>(seen_w) * ((h_ + factor - 1) / factor), -1);
   }
   /// The first scan that saw the cell around `p`, or -1 (never seen, outside, or not tracked).
   int FirstSeen(const Point2d& p) const {
@@ -125,7 +130,7 @@ class LogOddsGrid {
     const int c = static_cast<int>(std::floor((p.x() - origin_.x()) / res_));
     const int r = static_cast<int>(std::floor((p.y() - origin_.y()) / res_));
     if (c < 0 || r < 0 || c >= w_ || r >= h_) return -1;
-    return first_seen_[static_cast<std::size_t>(r / seen_factor_) * seen_w_ + c / seen_factor_];
+    return first_seen_[SeenIndex(c, r)];
   }
 
   // Beams of `scan` from `pose`; returns nothing, updates the cells each beam crosses.
@@ -172,11 +177,14 @@ class LogOddsGrid {
   void Add(int c, int r, float delta) {
     if (c < 0 || r < 0 || c >= w_ || r >= h_) return;
     if (!first_seen_.empty()) {
-      int& seen = first_seen_[static_cast<std::size_t>(r / seen_factor_) * seen_w_ + c / seen_factor_];
+      int& seen = first_seen_[SeenIndex(c, r)];
       if (seen < 0) seen = scan_index_;
     }
     float& v = cells_[static_cast<std::size_t>(r) * w_ + c];
     v = std::clamp(v + delta, -static_cast<float>(params_.log_odds_limit), static_cast<float>(params_.log_odds_limit));
+  }
+  std::size_t SeenIndex(int c, int r) const {
+    return static_cast<std::size_t>(seen_row_[static_cast<std::size_t>(r)] + seen_column_[static_cast<std::size_t>(c)]);
   }
   // Bresenham from (c0, r0) to (c1, r1): misses along, a hit at the end.
   void Trace(int c0, int r0, int c1, int r1) {
@@ -206,8 +214,8 @@ class LogOddsGrid {
   std::vector<float> cells_;
   std::vector<Point2d> hit_sum_;
   std::vector<std::uint32_t> hits_;
-  std::vector<int> first_seen_;
-  int seen_factor_ = 1, seen_w_ = 0, scan_index_ = 0;
+  std::vector<int> first_seen_, seen_column_, seen_row_;
+  int scan_index_ = 0;
 };
 
 // Scan endpoints in the map frame for a pose.
@@ -448,6 +456,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       pcl::make_shared<pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ>>());
   const double res = truth.resolution_m();
   double pose_error_sum = 0;
+  double correction_sum_m = 0;  // position corrections of the accepted wall-segment matches
   double unmatched_m = 0;  // travel since the last accepted scan match (by the odometry)
   // Planning cells the robot has come close to (in its own estimate), and where it bumped.
   const CoarseLattice lattice(truth, params.planning_cell_m);
@@ -523,6 +532,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       m.max_correction_rad += params.gate_growth_rad_per_m * unmatched_m;
       const ScanMatch match = MatchScan(walls, points, estimate, m);
       if (match.accepted) {
+        correction_sum_m += (match.pose.position_m - estimate.position_m).norm();
         estimate = match.pose;
         ++result.matches_accepted;
         unmatched_m = 0;
@@ -691,6 +701,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   result.pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
   result.odometry_scale = odometry_scale;
+  result.match_correction_mean_m = result.matches_accepted ? correction_sum_m / result.matches_accepted : 0.0;
   return result;
 }
 

@@ -116,6 +116,9 @@ struct DiscoveryResult {
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
   double odometry_scale = 1;            ///< Learned odometry translation scale (DiscoveryParams::calibrate_odometry).
   int calibration_stretches = 0;        ///< Stretches it was learned from.
+  /// Mean position correction of the accepted matches (kWallSegments): how far the odometry's
+  /// prediction was off, scan to scan.
+  double match_correction_mean_m = 0;
 };
 
 /// Where the default floors' exploration starts: the centre of the plan's first corridor or

@@ -10,9 +10,9 @@
 ///  - MAORIS per-zone Matthews correlation (Mielle et al. 2018): GT rooms are the filled outer
 ///    contours of (GT > 250) after a 1-px erosion, dilated by 1 px; only cells labelled in both
 ///    count (so a GT room no segment reaches, such as a white speck outside the walls, is not
-///    scored, as in the reference's compareImagesUnbiased); segments, by their largest overlap, are matched greedily one-to-one to the free GT
-///    room they overlap most; each match scores its MCC, each unmatched segment or GT room 0; the
-///    map's score is the mean.
+///    scored, as in the reference's compareImagesUnbiased); segments, by their largest overlap,
+///    are matched greedily one-to-one to the free GT room they overlap most; each match scores
+///    its MCC, each unmatched segment or GT room 0; the map's score is the mean.
 /// Colour ground truth (ROSE2) has one room per colour of at least 200 px, black = no room.
 
 #include "auf/core/types/grid_layers.hpp"
