@@ -67,6 +67,65 @@ TEST(GaussianProcess, LikelihoodGradientMatchesFiniteDifferences) {
   }
 }
 
+// The profile likelihood is the full one at its best sigma_f, and its gradient is right.
+TEST(GaussianProcess, ProfileLikelihoodIsTheFullOneAtTheBestSignal) {
+  for (const int n : {40, 150}) {
+    Rng rng(2);
+    const Sample s = DrawFromGp(n, 10, Hyperparameters{6, 2.5, 1.5}, 0, rng);
+    for (const Eigen::Vector2d& phi : {Eigen::Vector2d(std::log(2.5), std::log(1.5 / 6)),
+                                      Eigen::Vector2d(std::log(8), std::log(2.0)),
+                                      Eigen::Vector2d(std::log(0.7), std::log(0.05))}) {
+      Eigen::Vector2d gradient;
+      double signal = 0;
+      const double profile = ProfileLogMarginalLikelihood(s.x, s.y, phi, &gradient, &signal);
+      ASSERT_TRUE(std::isfinite(profile));
+      const double log_sf = std::log(signal);
+      const Eigen::Vector3d theta(log_sf, phi(0), phi(1) + log_sf);
+      EXPECT_NEAR(profile, LogMarginalLikelihood(s.x, s.y, theta, nullptr), 1e-9 * std::abs(profile));
+      // Any other sigma_f at the same l and noise-to-signal ratio is less likely.
+      for (const double step : {-0.1, 0.1}) {
+        EXPECT_LT(LogMarginalLikelihood(s.x, s.y, theta + Eigen::Vector3d(step, 0, step), nullptr), profile);
+      }
+      for (int k = 0; k < 2; ++k) {
+        const double h = 1e-5;
+        Eigen::Vector2d up = phi, down = phi;
+        up(k) += h;
+        down(k) -= h;
+        const double numeric = (ProfileLogMarginalLikelihood(s.x, s.y, up, nullptr, nullptr) -
+                                ProfileLogMarginalLikelihood(s.x, s.y, down, nullptr, nullptr)) /
+                               (2 * h);
+        EXPECT_NEAR(gradient(k), numeric, 1e-5 * std::max(1.0, std::abs(numeric))) << n << " readings, parameter " << k;
+      }
+    }
+  }
+}
+
+// The profiled search ends where the three-parameter one does, in fewer evaluations; when the
+// best sigma_f is outside its bounds, the full search takes over from the bound.
+TEST(GaussianProcess, ProfiledSearchFindsTheFullOptimum) {
+  Rng rng(5);
+  const Sample s = DrawFromGp(200, 20, Hyperparameters{6, 3, 2}, -60, rng);
+  FitParams profiled, full;
+  full.profile_signal = false;
+  for (FitParams* p : {&profiled, &full}) p->relative_tolerance = 1e-10;
+  const HyperparameterFit a = FitHyperparameters(s.x, s.y, profiled), b = FitHyperparameters(s.x, s.y, full);
+  EXPECT_NEAR(a.summary.log_marginal_likelihood, b.summary.log_marginal_likelihood, 1e-4);
+  EXPECT_NEAR(a.hyperparameters.signal_sigma_db, b.hyperparameters.signal_sigma_db, 0.01 * b.hyperparameters.signal_sigma_db);
+  EXPECT_NEAR(a.hyperparameters.length_scale_m, b.hyperparameters.length_scale_m, 0.01 * b.hyperparameters.length_scale_m);
+  EXPECT_NEAR(a.hyperparameters.noise_sigma_db, b.hyperparameters.noise_sigma_db, 0.01 * b.hyperparameters.noise_sigma_db);
+  EXPECT_FALSE(a.summary.at_bound);
+  EXPECT_LT(a.summary.evaluations, b.summary.evaluations);
+
+  // sigma_f capped at 2 dB, a third of the truth: the profile's optimum is outside the box.
+  for (FitParams* p : {&profiled, &full}) p->signal_sigma_max_db = 2.0;
+  const HyperparameterFit c = FitHyperparameters(s.x, s.y, profiled), d = FitHyperparameters(s.x, s.y, full);
+  EXPECT_TRUE(c.summary.at_bound);
+  EXPECT_NEAR(c.hyperparameters.signal_sigma_db, 2.0, 1e-6);
+  EXPECT_NEAR(c.summary.log_marginal_likelihood, d.summary.log_marginal_likelihood, 1e-4);
+  EXPECT_NEAR(c.hyperparameters.length_scale_m, d.hyperparameters.length_scale_m, 0.01 * d.hyperparameters.length_scale_m);
+  EXPECT_NEAR(c.hyperparameters.noise_sigma_db, d.hyperparameters.noise_sigma_db, 0.01 * d.hyperparameters.noise_sigma_db);
+}
+
 // The likelihood of the readings dealt into blocks: the blocks' sum, spatial blocks compact and
 // balanced, and with one block the exact fit.
 TEST(GaussianProcess, CompositeLikelihoodRecoversTheHyperparameters) {

@@ -206,6 +206,42 @@ TEST(SignalRecovery, TheResurveyReplacesPredictionsAndTheMapIsRefittedAlone) {
   EXPECT_THROW(MergeResurvey(merged, stops, {}), InputError);
 }
 
+// A region's map takes its neighbour's cells within the border margin into the posterior only:
+// its hyperparameters are fitted on its own cells. Far from the border its variance (which the
+// noise estimate sets) is then the same with or without the margin, even when the neighbour's
+// readings are much noisier; its mean moves a little with the mean function, which all cells fit.
+TEST(SignalRecovery, BorderCellsEnterTheMapButNotItsHyperparameters) {
+  Rng rng(6);
+  World w = MakeWorld(rng, false);
+  FingerprintDatabase& db = w.input.survey;
+  for (std::size_t i = 0; i < db.location_count(); ++i) {
+    const double v = db.rssi_dbm(i, 0, Band::k2G4);
+    if (w.input.region_of_location[i] == 1 && std::isfinite(v)) {
+      db.Set(i, 0, Band::k2G4, v + rng.Normal(0, 12), Provenance::kMeasured);
+    }
+  }
+  SignalRecoveryParams with_margin, without;
+  without.border_margin_m = 0;
+  const FingerprintMap a = FitFingerprintMap(db, w.input.region_of_location, w.input.aps, w.input.grid_m,
+                                             w.input.region_of_grid, with_margin, {});
+  const FingerprintMap b = FitFingerprintMap(db, w.input.region_of_location, w.input.aps, w.input.grid_m,
+                                             w.input.region_of_grid, without, {});
+  int far = 0, near = 0;
+  for (std::size_t g = 0; g < w.input.grid_m.size(); ++g) {
+    const double x = w.input.grid_m[g].x();
+    if (x < 3.5) {
+      ++far;
+      EXPECT_NEAR(a.variance(g, 0, Band::k2G4), b.variance(g, 0, Band::k2G4), 0.01 * b.variance(g, 0, Band::k2G4)) << g;
+      EXPECT_NEAR(a.mean(g, 0, Band::k2G4), b.mean(g, 0, Band::k2G4), 0.5) << g;
+    } else if (x > 8.5 && x < 10) {
+      // At the border the neighbour's cells do enter.
+      near += std::abs(a.mean(g, 0, Band::k2G4) - b.mean(g, 0, Band::k2G4)) > 0.05;
+    }
+  }
+  EXPECT_EQ(far, 40);
+  EXPECT_GT(near, 0);
+}
+
 TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {
   Rng rng(4);
   World w = MakeWorld(rng, false);

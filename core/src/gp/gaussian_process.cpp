@@ -31,6 +31,7 @@ void FitParams::Validate() const {
   require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
   require(max_fit_points == 0 || max_fit_points >= 8, "max_fit_points", max_fit_points, "must be 0 (all) or >= 8");
   require(gradient_tolerance > 0, "gradient_tolerance", gradient_tolerance, "must be > 0");
+  require(relative_tolerance >= 0 && relative_tolerance < 1, "relative_tolerance", relative_tolerance, "must be in [0, 1)");
   if (initial) {
     require(initial->signal_sigma_db > 0 && initial->length_scale_m > 0 && initial->noise_sigma_db > 0,
             "initial.noise_sigma_db", initial->noise_sigma_db, "initial hyperparameters must all be > 0");
@@ -95,8 +96,16 @@ class LikelihoodWorkspace {
   LikelihoodWorkspace(const std::vector<Point2d>& x, const Eigen::VectorXd& r)
       : r_(r), d2_(SquaredDistances(x)), a_(d2_.rows(), d2_.cols()), k_(d2_.rows(), d2_.cols()) {}
 
-  // Lower triangles only throughout: the kernel's exp, dpotrf and the inverse are symmetric.
-  double Evaluate(const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
+  // What one evaluation of a block yields: with P = K^-1, alpha = P r and A = Kf o D2 / l^2,
+  // r^T alpha, log |K|, |alpha|^2, tr P, alpha^T A alpha and tr(P A) / 2.
+  struct Terms {
+    double r_alpha = 0, log_det = 0, alpha2 = 0, trace = 0, aaa = 0, half_pa = 0;
+  };
+
+  // The terms at log hyperparameters (log sigma_f, log l, log sigma_n); false when K cannot be
+  // factorised. Without `with_gradient` only r_alpha and log_det. Lower triangles only
+  // throughout: the kernel's exp, dpotrf and the inverse are symmetric.
+  bool Evaluate(const Eigen::Vector3d& log_hyper, bool with_gradient, Terms& t) {
     const auto n = r_.size();
     const double sf2 = std::exp(2 * log_hyper(0)), l2 = std::exp(2 * log_hyper(1)), sn2 = std::exp(2 * log_hyper(2));
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -105,30 +114,44 @@ class LikelihoodWorkspace {
       a_.col(j).tail(n - j) = (k_.col(j).tail(n - j).array() * d2 / l2).matrix();  // A = Kf o D2 / l^2
     }
     k_.diagonal().array() += sn2;
-    if (!detail::CholeskyInPlace(k_)) return -std::numeric_limits<double>::infinity();
+    if (!detail::CholeskyInPlace(k_)) return false;
     alpha_ = r_;
     k_.triangularView<Eigen::Lower>().solveInPlace(alpha_);
     k_.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_);
-    const double log_det = 2 * k_.diagonal().array().log().sum();
-    const double r_alpha = r_.dot(alpha_);
-    const double lml = -0.5 * r_alpha - 0.5 * log_det - 0.5 * static_cast<double>(n) * std::log(2 * M_PI);
+    t.log_det = 2 * k_.diagonal().array().log().sum();
+    t.r_alpha = r_.dot(alpha_);
+    if (with_gradient) {
+      detail::InverseLowerFromCholesky(k_);
+      t.trace = k_.diagonal().sum();
+      t.alpha2 = alpha_.squaredNorm();
+      // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product.
+      t.half_pa = 0;
+      for (Eigen::Index j = 0; j + 1 < n; ++j) t.half_pa += k_.col(j).tail(n - j - 1).dot(a_.col(j).tail(n - j - 1));
+      t.aaa = alpha_.dot(a_.selfadjointView<Eigen::Lower>() * alpha_);
+    }
+    return true;
+  }
+
+  // The log marginal likelihood, and its gradient when `gradient` is non-null; -infinity when K
+  // cannot be factorised.
+  double Evaluate(const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
+    Terms t;
+    if (!Evaluate(log_hyper, gradient != nullptr, t)) return -std::numeric_limits<double>::infinity();
+    const auto n = static_cast<double>(r_.size());
+    const double sn2 = std::exp(2 * log_hyper(2));
     if (gradient) {
-      // d lml / d theta_j = 1/2 tr((alpha alpha^T - P) dK/dtheta_j)   (R&W eq. 5.9), P = K^-1, with
+      // d lml / d theta_j = 1/2 tr((alpha alpha^T - P) dK/dtheta_j)   (R&W eq. 5.9), with
       // dK/dlog sigma_f = 2 Kf, dK/dlog l = A, dK/dlog sigma_n = 2 sigma_n^2 I. As Kf = K - sigma_n^2 I
       // and K alpha = r, the first needs only tr P: alpha^T Kf alpha = r^T alpha - sigma_n^2 |alpha|^2
       // and tr(P Kf) = n - sigma_n^2 tr P.
-      detail::InverseLowerFromCholesky(k_);
-      const double trace = k_.diagonal().sum(), alpha2 = alpha_.squaredNorm();
-      (*gradient)(0) = r_alpha - sn2 * alpha2 - static_cast<double>(n) + sn2 * trace;
-      // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product.
-      double pa = 0;
-      for (Eigen::Index j = 0; j + 1 < n; ++j) pa += k_.col(j).tail(n - j - 1).dot(a_.col(j).tail(n - j - 1));
-      const double aaa = alpha_.dot(a_.selfadjointView<Eigen::Lower>() * alpha_);
-      (*gradient)(1) = 0.5 * (aaa - 2 * pa);
-      (*gradient)(2) = sn2 * (alpha2 - trace);
+      (*gradient)(0) = t.r_alpha - sn2 * t.alpha2 - n + sn2 * t.trace;
+      (*gradient)(1) = 0.5 * t.aaa - t.half_pa;
+      (*gradient)(2) = sn2 * (t.alpha2 - t.trace);
     }
-    return lml;
+    return -0.5 * t.r_alpha - 0.5 * t.log_det - 0.5 * n * std::log(2 * M_PI);
   }
+
+  Eigen::Index size() const { return r_.size(); }
 
  private:
   const Eigen::VectorXd& r_;
@@ -148,7 +171,7 @@ class Objective {
     double lml = 0;
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
     for (LikelihoodWorkspace& block : blocks_) {
-      Eigen::Vector3d g;
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
       lml += block.Evaluate(theta.head<3>(), &g);
       if (!std::isfinite(lml)) {
         // Unfactorisable corner: a steep wall pushing back towards more noise.
@@ -160,10 +183,62 @@ class Objective {
     gradient = -total;
     return -lml;
   }
+
+  // Minus the profile log likelihood over phi = (log l, log(sigma_n / sigma_f)). sigma_f^2 is a
+  // common factor of every block's kernel, K = sigma_f^2 M with M = C + tau I (C the unit-signal
+  // kernel, tau = (sigma_n / sigma_f)^2), so its optimum is closed-form, sigma_f^2 = S / N with
+  // S the sum of r^T M^-1 r over the blocks and N their readings, and
+  //   lml(phi) = -N/2 log(S / N) - N/2 - 1/2 sum log |M| - N/2 log(2 pi),
+  //   d/dlog l = N / (2 S) sum alpha^T A alpha - 1/2 sum tr(M^-1 A),
+  //   d/dlog(sigma_n / sigma_f) = tau (N / S sum |alpha|^2 - sum tr M^-1),
+  // alpha = M^-1 r, A = C o D2 / l^2. Signal and noise trade off against each other along a
+  // ridge of the three-parameter likelihood; without sigma_f the optimiser does not zigzag on it.
+  double Profiled(const Eigen::VectorXd& phi, Eigen::VectorXd& gradient) {
+    ++evaluations;
+    const Eigen::Vector3d unit(0.0, phi(0), phi(1));
+    double s = 0, log_det = 0, aaa = 0, half_pa = 0, alpha2 = 0, trace = 0, n = 0;
+    for (LikelihoodWorkspace& block : blocks_) {
+      LikelihoodWorkspace::Terms t;
+      if (!block.Evaluate(unit, true, t)) {
+        gradient = Eigen::Vector2d(0, -1e3);  // as above: back towards more noise
+        return 1e30;
+      }
+      s += t.r_alpha;
+      log_det += t.log_det;
+      aaa += t.aaa;
+      half_pa += t.half_pa;
+      alpha2 += t.alpha2;
+      trace += t.trace;
+      n += static_cast<double>(block.size());
+    }
+    s = std::max(s, 1e-300);
+    const double tau = std::exp(2 * phi(1));
+    last_phi_ = phi;
+    last_signal_sigma_ = std::sqrt(s / n);
+    gradient.resize(2);
+    gradient(0) = -(0.5 * n / s * aaa - half_pa);
+    gradient(1) = -tau * (n / s * alpha2 - trace);
+    return -(-0.5 * n * std::log(s / n) - 0.5 * n - 0.5 * log_det - 0.5 * n * std::log(2 * M_PI));
+  }
+  /// sigma_f at phi (from the last evaluation when it was there).
+  double SignalSigmaAt(const Eigen::VectorXd& phi) {
+    if (last_phi_.size() != 2 || last_phi_ != phi) {
+      Eigen::VectorXd g;
+      Profiled(phi, g);
+    }
+    return last_signal_sigma_;
+  }
   int evaluations = 0;
 
  private:
   std::deque<LikelihoodWorkspace> blocks_;  // a deque: growing it never moves the n x n workspaces
+  Eigen::VectorXd last_phi_;
+  double last_signal_sigma_ = 0;
+};
+
+struct ProfiledObjective {
+  Objective& objective;
+  double operator()(const Eigen::VectorXd& phi, Eigen::VectorXd& gradient) { return objective.Profiled(phi, gradient); }
 };
 
 }  // namespace
@@ -172,6 +247,20 @@ double LogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::Vecto
                              const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient) {
   LikelihoodWorkspace workspace(x_m, residual_db);
   return workspace.Evaluate(log_hyper, gradient);
+}
+
+double ProfileLogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db,
+                                    const Eigen::Vector2d& phi, Eigen::Vector2d* gradient, double* signal_sigma_db) {
+  const std::vector<std::vector<Point2d>> x{x_m};
+  const std::vector<Eigen::VectorXd> r{residual_db};
+  Objective objective(x, r);
+  Eigen::VectorXd g;
+  const Eigen::VectorXd at = phi;
+  const double minus = objective.Profiled(at, g);
+  if (minus >= 1e30) return -std::numeric_limits<double>::infinity();
+  if (gradient) *gradient = -g;
+  if (signal_sigma_db) *signal_sigma_db = objective.SignalSigmaAt(at);
+  return -minus;
 }
 
 GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
@@ -291,7 +380,7 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
   solver_params.epsilon_rel = 0;
   solver_params.max_linesearch = 40;
   solver_params.past = 1;        // also stop when the likelihood no longer improves...
-  solver_params.delta = 1e-9;    // ...by this relative amount
+  solver_params.delta = params.relative_tolerance;  // ...by this relative amount
   // The readings ML-II sees: all in one block, or blocks of at most max_fit_points.
   const auto n = static_cast<std::size_t>(residual.size());
   const auto m = static_cast<std::size_t>(params.max_fit_points);
@@ -332,16 +421,33 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
     double value = 0;
     int iterations = 0;
     std::string termination;
-    LBFGSpp::LBFGSBSolver<double> solver(solver_params);
-    try {
-      iterations = solver.minimize(objective, theta, value, Eigen::VectorXd(lower), Eigen::VectorXd(upper));
-      termination = iterations >= params.max_iterations ? "max iterations" : "converged";
-    } catch (const std::exception& e) {
-      // LBFGSpp throws when its line search gives up; theta holds the last accepted point.
-      Eigen::VectorXd gradient(3);
-      value = objective(theta, gradient);
-      termination = std::string("line search failed: ") + e.what();
+    // LBFGSpp throws when its line search gives up; the point holds the last accepted one.
+    auto run = [&](auto& f, Eigen::VectorXd& x, const Eigen::VectorXd& x_min, const Eigen::VectorXd& x_max) {
+      LBFGSpp::LBFGSBSolver<double> solver(solver_params);
+      try {
+        iterations = solver.minimize(f, x, value, x_min, x_max);
+        termination = iterations >= params.max_iterations ? "max iterations" : "converged";
+      } catch (const std::exception& e) {
+        Eigen::VectorXd gradient(x.size());
+        value = f(x, gradient);
+        termination = std::string("line search failed: ") + e.what();
+      }
+    };
+    bool inside = false;
+    if (params.profile_signal) {
+      // phi = (log l, log sigma_n - log sigma_f) within the bounds the box allows; sigma_f from
+      // its closed form at the optimum. Outside its own bounds, the full search from there.
+      const Eigen::VectorXd phi_min = Eigen::Vector2d(lower(1), lower(2) - upper(0));
+      const Eigen::VectorXd phi_max = Eigen::Vector2d(upper(1), upper(2) - lower(0));
+      Eigen::VectorXd phi = Eigen::Vector2d(theta(1), theta(2) - theta(0)).cwiseMax(phi_min).cwiseMin(phi_max);
+      ProfiledObjective profiled{objective};
+      run(profiled, phi, phi_min, phi_max);
+      const double log_sf = std::log(objective.SignalSigmaAt(phi));
+      const Eigen::Vector3d full(log_sf, phi(0), phi(1) + log_sf);
+      inside = std::isfinite(value) && (full.array() >= lower.array()).all() && (full.array() <= upper.array()).all();
+      theta = full.cwiseMax(lower).cwiseMin(upper);
     }
+    if (!inside) run(objective, theta, Eigen::VectorXd(lower), Eigen::VectorXd(upper));
     ++summary.starts;
     if (std::isfinite(value) && value < best) {
       best = value;

@@ -66,18 +66,30 @@ void InvertLowerInPlace(double* a, int n, int lda) {
   dtrmm_("L", "L", "N", "N", &n2, &n1, &minus_one, bottom, &lda, below, &lda);
 }
 
-}  // namespace
-
-void InverseLowerFromCholesky(Eigen::MatrixXd& a) {
+// The triangular inverse of the factor in the lower triangle of the square `a`, in place.
+// Returns the order n.
+int InvertFactorInPlace(Eigen::MatrixXd& a) {
   SingleThreaded();
   AUF_CHECK(a.rows() == a.cols()) << "inverse of a " << a.rows() << " x " << a.cols() << " matrix";
   const int n = static_cast<int>(a.rows());
-  if (n == 0) return;
+  if (n > 0) InvertLowerInPlace(a.data(), n, n);
+  return n;
+}
+
+}  // namespace
+
+void InverseLowerFromCholesky(Eigen::MatrixXd& a) {
   // K^-1 = L^-T L^-1: the triangular inverse, then dlauum's product (the two steps of dpotri).
-  InvertLowerInPlace(a.data(), n, n);
+  const int n = InvertFactorInPlace(a);
+  if (n == 0) return;
   int info = 0;
   dlauum_("L", &n, a.data(), &n, &info);
   AUF_CHECK(info == 0) << "dlauum failed (" << info << ")";
+}
+
+void InvertLowerTriangular(Eigen::MatrixXd& a) {
+  InvertFactorInPlace(a);
+  a.triangularView<Eigen::StrictlyUpper>().setZero();
 }
 
 void InverseFromCholesky(Eigen::MatrixXd& a) {

@@ -19,6 +19,11 @@ void InverseFromCholesky(Eigen::MatrixXd& a);
 /// The same without the mirroring: only the lower triangle of `a` holds the inverse.
 void InverseLowerFromCholesky(Eigen::MatrixXd& a);
 
+/// From a Cholesky factor L in the lower triangle (CholeskyInPlace), W = L^-1 in the lower
+/// triangle and zeros above it, so that the inverse is W^T W (a third less work than the inverse
+/// itself, for callers that need only some of its columns and its diagonal).
+void InvertLowerTriangular(Eigen::MatrixXd& a);
+
 /// b = L^-1 b for the lower-triangular factor L in the lower triangle of `l` (dtrsm).
 void SolveLowerInPlace(const Eigen::MatrixXd& l, Eigen::MatrixXd& b);
 

@@ -25,32 +25,37 @@ void AbnormalDetectionParams::Validate() const {
 
 namespace {
 
-Eigen::MatrixXd InverseKernel(const std::vector<Point2d>& x, const gp::Hyperparameters& hyper) {
+// W = L^-1 for the kernel matrix K = L L^T over `x`, zero above the diagonal: K^-1 = W^T W.
+Eigen::MatrixXd InverseFactor(const std::vector<Point2d>& x, const gp::Hyperparameters& hyper) {
   Eigen::MatrixXd k = gp::KernelMatrix(x, hyper);
   AUF_CHECK(gp::detail::CholeskyInPlace(k)) << "kernel matrix not positive definite (sigma_n " << hyper.noise_sigma_db << ")";
-  gp::detail::InverseFromCholesky(k);
+  gp::detail::InvertLowerTriangular(k);
   return k;
 }
 
 // The inverse kernel matrix over the readings kept, P = P0 - U U^T: the inverse at the last fit
 // with one rank-one correction per removal since. Removing reading j is the Schur complement
 // P' = P - p p^T / p_jj with p = P e_j, so U gains the column p / sqrt(p_jj), and the row and
-// column of j vanish in P'. With the mean function's basis (readings, ones, log-distances) kept
-// multiplied by P0, the posterior's alpha = P r and the diagonal of P cost O(n k) per removal
-// (k removals so far) instead of the O(n^2) of updating P itself.
+// column of j vanish in P'. P0 = W^T W is kept as its factor W (lower triangular), which costs a
+// third less to compute than P0 itself (a triangular inverse without dlauum's product): its
+// diagonal is W's column norms, and its column j, W^T W e_j, is a product with W's rows from j
+// on (O(n^2), a few per task). With the mean function's basis (readings, ones, log-distances)
+// kept multiplied by P0, the posterior's alpha = P r and the diagonal of P cost O(n k) per
+// removal (k removals so far) instead of the O(n^2) of updating P itself.
 class KeptInverse {
  public:
   // `basis` columns: the readings, ones and log-distances (zero rows for removed readings).
-  KeptInverse(Eigen::MatrixXd p0, Eigen::MatrixXd basis, std::size_t max_removals)
-      : u_(p0.rows(), static_cast<Eigen::Index>(max_removals)), basis_(std::move(basis)) {
-    Reset(std::move(p0));
+  KeptInverse(Eigen::MatrixXd w0, Eigen::MatrixXd basis, std::size_t max_removals)
+      : u_(w0.rows(), static_cast<Eigen::Index>(max_removals)), basis_(std::move(basis)) {
+    Reset(std::move(w0));
   }
 
-  // A new first inverse (after a refit), zero at the readings already removed.
-  void Reset(Eigen::MatrixXd p0) {
-    p0_ = std::move(p0);
-    diagonal_ = p0_.diagonal();
-    p0_basis_.noalias() = p0_.selfadjointView<Eigen::Lower>() * basis_;
+  // A new first inverse's factor (after a refit), zero at the readings already removed.
+  void Reset(Eigen::MatrixXd w0) {
+    w0_ = std::move(w0);
+    diagonal_ = w0_.colwise().squaredNorm().transpose();
+    const Eigen::MatrixXd w_basis = w0_.triangularView<Eigen::Lower>() * basis_;
+    p0_basis_.noalias() = w0_.triangularView<Eigen::Lower>().transpose() * w_basis;
     used_ = 0;
   }
 
@@ -67,18 +72,20 @@ class KeptInverse {
   void Remove(Eigen::Index j) {
     AUF_CHECK(used_ < u_.cols()) << "more removals than the cap";
     const auto u = u_.leftCols(used_);
-    Eigen::VectorXd p = p0_.col(j);
+    const Eigen::Index below = w0_.rows() - j;
+    const Eigen::VectorXd p0_column = w0_.bottomRows(below).transpose() * w0_.col(j).tail(below);  // P0 e_j
+    Eigen::VectorXd p = p0_column;
     p.noalias() -= u * u.row(j).transpose();
     AUF_CHECK(p(j) > 0) << "inverse kernel matrix lost definiteness at reading " << j;
     u_.col(used_) = p / std::sqrt(p(j));
     diagonal_.array() -= u_.col(used_).array().square();
     ++used_;
-    p0_basis_.noalias() -= p0_.col(j) * basis_.row(j);
+    p0_basis_.noalias() -= p0_column * basis_.row(j);
     basis_.row(j).setZero();
   }
 
  private:
-  Eigen::MatrixXd p0_, u_, basis_, p0_basis_;
+  Eigen::MatrixXd w0_, u_, basis_, p0_basis_;
   Eigen::VectorXd diagonal_;
   Eigen::Index used_ = 0;
 };
@@ -114,7 +121,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   }
   std::vector<bool> kept(n, true);
   std::size_t kept_count = n;
-  KeptInverse inverse(InverseKernel(x_m, hyper), basis, cap + 1);
+  KeptInverse inverse(InverseFactor(x_m, hyper), basis, cap + 1);
   gp::MeanModel mean;
   Eigen::VectorXd alpha;
   std::vector<Point2d> kept_x;
@@ -133,7 +140,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     mean = gp::FitMean(kept_x, kept_y, params.fit);
     alpha = inverse.Alpha(Eigen::Vector3d(1.0, -mean.offset_db, -mean.slope_db_per_decade));
   };
-  // ML-II on the readings kept (warm-started), then P = K^-1 over them, zeros elsewhere.
+  // ML-II on the readings kept (warm-started), then the factor of K^-1 over them, zeros elsewhere.
   auto refit_on_kept = [&]() {
     collect_kept();
     gp::FitParams warm = params.fit;
@@ -141,18 +148,20 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     warm.restarts = 0;
     hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;
     ++out.fits;
-    const Eigen::MatrixXd kept_inverse = InverseKernel(kept_x, hyper);
-    Eigen::MatrixXd p0 = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    // The kept readings' factor at their own indices: still lower triangular, as they are in
+    // order, and zero rows and columns at the removed ones.
+    const Eigen::MatrixXd kept_factor = InverseFactor(kept_x, hyper);
+    Eigen::MatrixXd w0 = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     std::vector<Eigen::Index> at;
     for (std::size_t i = 0; i < n; ++i) {
       if (kept[i]) at.push_back(static_cast<Eigen::Index>(i));
     }
     for (std::size_t c = 0; c < at.size(); ++c) {
-      for (std::size_t r = 0; r < at.size(); ++r) {
-        p0(at[r], at[c]) = kept_inverse(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+      for (std::size_t r = c; r < at.size(); ++r) {
+        w0(at[r], at[c]) = kept_factor(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
       }
     }
-    inverse.Reset(std::move(p0));
+    inverse.Reset(std::move(w0));
   };
   // kFixedRelative: the kernel in units of the kept readings' spread. A common factor c on sigma_f
   // and sigma_n leaves the posterior mean as it is and scales its variance by c^2, so the

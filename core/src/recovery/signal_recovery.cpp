@@ -135,8 +135,8 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
     const auto grid_it = grid_of_region.find(key.region);
     if (grid_it == grid_of_region.end()) return;
     const auto ap = static_cast<std::size_t>(key.ap);
-    std::vector<Point2d> x;
-    std::vector<double> y;
+    std::vector<Point2d> x, own_x;  // every cell the map takes; the region's own
+    std::vector<double> y, own_y;
     // find(), not operator[]: tasks run in parallel, and a region with grid points but no scans
     // has no entry to insert into.
     static const std::vector<std::size_t> kNoScans;
@@ -154,6 +154,10 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
       }
       x.push_back(at);
       y.push_back(v);
+      if (region_of_location[i] == key.region) {
+        own_x.push_back(at);
+        own_y.push_back(v);
+      }
     }
     std::vector<Point2d> points;
     for (const std::size_t g : grid_it->second) points.push_back(grid_m[g]);
@@ -178,7 +182,13 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
           fit.restarts = 0;
         }
         fit.max_fit_points = params.map_max_fit_points;
-        model = gp::GaussianProcess::Fit(x, values, fit);
+        // ML-II on the region's own cells (all of them when too few); the posterior on all.
+        const bool own_only = static_cast<int>(own_y.size()) >= params.min_map_readings;
+        const gp::HyperparameterFit hyper = gp::FitHyperparameters(
+            own_only ? own_x : x,
+            own_only ? Eigen::Map<const Eigen::VectorXd>(own_y.data(), static_cast<Eigen::Index>(own_y.size())) : values,
+            fit);
+        model = gp::GaussianProcess::WithHyperparameters(x, values, hyper.hyperparameters, fit);
       }
       model->Predict(points, mean, variance, &reading);
     }

@@ -62,8 +62,20 @@ struct FitParams {
   int max_fit_points = 0;
   bool composite_likelihood = true;
   CompositeBlocks composite_blocks = CompositeBlocks::kSpatial;
+  /// Optimise the profile likelihood over (l, sigma_n / sigma_f), sigma_f at its closed-form
+  /// optimum (a common factor of the kernel), instead of all three: signal and noise trade off
+  /// along a ridge of the full likelihood, on which L-BFGS zigzags. Same optimum; peer data,
+  /// 1000 scans: 7.8 instead of 10.4 evaluations per fit. When sigma_f or sigma_n so found is
+  /// outside its bounds, the three-parameter search goes on from the bounded point.
+  bool profile_signal = true;
   int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
+  /// Also stop when an iteration improves the log likelihood by less than this share of it. A
+  /// task's likelihood is some -700 nats at 250 readings, so 1e-5 stops within 0.01 nat of the
+  /// optimum, far inside its statistical resolution (hyperparameters one standard error apart
+  /// differ by about half a nat). Peer data, 1000 scans: 10.4 instead of 13.8 evaluations per fit
+  /// at 1e-9 (the scipy default's order), every flag and map value the same to 3 decimals.
+  double relative_tolerance = 1e-5;
   void Validate() const;                            ///< Throws ConfigError naming the field.
 };
 
@@ -161,5 +173,13 @@ class GaussianProcess {
 /// gradient check.
 double LogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db,
                              const Eigen::Vector3d& log_hyper, Eigen::Vector3d* gradient);
+
+/// The profile log marginal likelihood that FitParams::profile_signal optimises: over
+/// phi = (log l, log(sigma_n / sigma_f)), at the sigma_f that maximises the likelihood for them
+/// (returned in `signal_sigma_db` when non-null), and its gradient with respect to phi when
+/// `gradient` is non-null. -infinity when the kernel matrix cannot be factorised. Exposed for the
+/// gradient check.
+double ProfileLogMarginalLikelihood(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db,
+                                    const Eigen::Vector2d& phi, Eigen::Vector2d* gradient, double* signal_sigma_db);
 
 }  // namespace auf::gp

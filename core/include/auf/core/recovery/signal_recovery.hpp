@@ -22,7 +22,11 @@
 ///    compact ones 0.3-0.4 dB better; on the peer's data both are equal.
 ///  - Each region's map fit also takes the cells within border_margin_m of its grid points, so
 ///    neighbouring regions' maps agree at their common border (0: the region's own cells only,
-///    as the peer does).
+///    as the peer does). Those cells enter the posterior only: ML-II runs on the region's own
+///    cells (all when fewer than min_map_readings), as stage (b) does. They are a fifth more
+///    cells, so ML-II costs 1.7 times as much with them, and estimate the same three numbers
+///    (peer data, 1000 scans: map RMSE 0.732 / 0.929 dB against 0.739 / 0.917 with them, map
+///    time 0.35 -> 0.29 s).
 ///  - Tasks are independent; `threads` runs them in parallel with identical results.
 
 #include <optional>
