@@ -287,6 +287,29 @@ TEST(GaussianProcess, DuplicateLocationsWithoutNoiseGetJitter) {
   EXPECT_NEAR(gp.Predict(Point2d(0, 0)).mean_db, -50, 1e-3);
 }
 
+// A start where the kernel matrix cannot be factorised (readings at the same places, almost no
+// noise) still ends in a fit, with either search.
+TEST(GaussianProcess, AnUnfactorisableStartStillFits) {
+  Rng rng(9);
+  std::vector<Point2d> x;
+  Eigen::VectorXd y(60);
+  for (int i = 0; i < 60; ++i) {
+    x.emplace_back(static_cast<double>(i / 2), 0.0);  // every place twice
+    y(i) = -60 + 5 * std::sin(i / 6.0) + rng.Normal(0, 1.5);
+  }
+  for (const bool profile : {true, false}) {
+    FitParams p;
+    p.profile_signal = profile;
+    p.noise_sigma_min_db = 1e-9;
+    p.initial = Hyperparameters{20, 40, 1e-9};
+    p.restarts = 0;
+    const HyperparameterFit fit = FitHyperparameters(x, y, p);
+    EXPECT_TRUE(std::isfinite(fit.summary.log_marginal_likelihood)) << profile;
+    EXPECT_GT(fit.hyperparameters.noise_sigma_db, 0.5) << profile;
+    EXPECT_LT(fit.hyperparameters.noise_sigma_db, 3.0) << profile;
+  }
+}
+
 TEST(GaussianProcess, BadInputIsNamed) {
   const std::vector<Point2d> x{{0, 0}, {1, 0}, {2, 0}};
   Eigen::VectorXd y = Eigen::Vector3d(-50, std::numeric_limits<double>::quiet_NaN(), -55);

@@ -201,6 +201,8 @@ class Objective {
       LikelihoodWorkspace::Terms t;
       if (!block.Evaluate(unit, true, t)) {
         gradient = Eigen::Vector2d(0, -1e3);  // as above: back towards more noise
+        last_phi_ = phi;
+        last_signal_sigma_ = std::numeric_limits<double>::quiet_NaN();
         return 1e30;
       }
       s += t.r_alpha;
@@ -220,7 +222,7 @@ class Objective {
     gradient(1) = -tau * (n / s * alpha2 - trace);
     return -(-0.5 * n * std::log(s / n) - 0.5 * n - 0.5 * log_det - 0.5 * n * std::log(2 * M_PI));
   }
-  /// sigma_f at phi (from the last evaluation when it was there).
+  /// sigma_f at phi (from the last evaluation when it was there); NaN where K cannot be factorised.
   double SignalSigmaAt(const Eigen::VectorXd& phi) {
     if (last_phi_.size() != 2 || last_phi_ != phi) {
       Eigen::VectorXd g;
@@ -417,7 +419,8 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
       }
       if (!at_bound) break;
     }
-    Eigen::VectorXd theta = start.cwiseMax(lower).cwiseMin(upper);
+    const Eigen::VectorXd from = start.cwiseMax(lower).cwiseMin(upper);
+    Eigen::VectorXd theta;
     double value = 0;
     int iterations = 0;
     std::string termination;
@@ -433,21 +436,30 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
         termination = std::string("line search failed: ") + e.what();
       }
     };
-    bool inside = false;
-    if (params.profile_signal) {
-      // phi = (log l, log sigma_n - log sigma_f) within the bounds the box allows; sigma_f from
-      // its closed form at the optimum. Outside its own bounds, the full search from there.
-      const Eigen::VectorXd phi_min = Eigen::Vector2d(lower(1), lower(2) - upper(0));
-      const Eigen::VectorXd phi_max = Eigen::Vector2d(upper(1), upper(2) - lower(0));
-      Eigen::VectorXd phi = Eigen::Vector2d(theta(1), theta(2) - theta(0)).cwiseMax(phi_min).cwiseMin(phi_max);
-      ProfiledObjective profiled{objective};
-      run(profiled, phi, phi_min, phi_max);
-      const double log_sf = std::log(objective.SignalSigmaAt(phi));
-      const Eigen::Vector3d full(log_sf, phi(0), phi(1) + log_sf);
-      inside = std::isfinite(value) && (full.array() >= lower.array()).all() && (full.array() <= upper.array()).all();
-      theta = full.cwiseMax(lower).cwiseMin(upper);
+    // A start whose kernel matrix cannot be factorised (readings at one place, almost no noise)
+    // leaves the line search nothing to compare, and the search ends where it began: then again
+    // from ten times the noise, until it factorises or the noise is at its bound.
+    for (double more_noise = 0;; more_noise += std::log(10.0)) {
+      theta = from;
+      theta(2) = std::min(from(2) + more_noise, upper(2));
+      bool inside = false;
+      if (params.profile_signal) {
+        // phi = (log l, log sigma_n - log sigma_f) within the bounds the box allows; sigma_f from
+        // its closed form at the optimum. Outside its own bounds, the full search from there.
+        const Eigen::VectorXd phi_min = Eigen::Vector2d(lower(1), lower(2) - upper(0));
+        const Eigen::VectorXd phi_max = Eigen::Vector2d(upper(1), upper(2) - lower(0));
+        Eigen::VectorXd phi = Eigen::Vector2d(theta(1), theta(2) - theta(0)).cwiseMax(phi_min).cwiseMin(phi_max);
+        ProfiledObjective profiled{objective};
+        run(profiled, phi, phi_min, phi_max);
+        const double log_sf = std::log(objective.SignalSigmaAt(phi));
+        const Eigen::Vector3d full(log_sf, phi(0), phi(1) + log_sf);
+        // (NaN compares false: an unfactorisable end point goes to the full search.)
+        inside = (full.array() >= lower.array()).all() && (full.array() <= upper.array()).all();
+        if (full.allFinite()) theta = full.cwiseMax(lower).cwiseMin(upper);
+      }
+      if (!inside) run(objective, theta, Eigen::VectorXd(lower), Eigen::VectorXd(upper));
+      if (value < 1e30 || from(2) + more_noise >= upper(2)) break;
     }
-    if (!inside) run(objective, theta, Eigen::VectorXd(lower), Eigen::VectorXd(upper));
     ++summary.starts;
     if (std::isfinite(value) && value < best) {
       best = value;
