@@ -115,6 +115,10 @@ TEST(GaussianProcess, ProfiledSearchFindsTheFullOptimum) {
   EXPECT_NEAR(a.hyperparameters.noise_sigma_db, b.hyperparameters.noise_sigma_db, 0.01 * b.hyperparameters.noise_sigma_db);
   EXPECT_FALSE(a.summary.at_bound);
   EXPECT_LT(a.summary.evaluations, b.summary.evaluations);
+  // The default relative stop (1e-5) ends within a hundredth of a nat of the tight optimum, sooner.
+  const HyperparameterFit loose = FitHyperparameters(s.x, s.y, FitParams{});
+  EXPECT_NEAR(loose.summary.log_marginal_likelihood, a.summary.log_marginal_likelihood, 0.01);
+  EXPECT_LT(loose.summary.evaluations, a.summary.evaluations);
 
   // sigma_f capped at 2 dB, a third of the truth: the profile's optimum is outside the box.
   for (FitParams* p : {&profiled, &full}) p->signal_sigma_max_db = 2.0;
@@ -304,7 +308,7 @@ TEST(GaussianProcess, AnUnfactorisableStartStillFits) {
     p.initial = Hyperparameters{20, 40, 1e-9};
     p.restarts = 0;
     const HyperparameterFit fit = FitHyperparameters(x, y, p);
-    EXPECT_TRUE(std::isfinite(fit.summary.log_marginal_likelihood)) << profile;
+    EXPECT_GT(fit.summary.log_marginal_likelihood, -1e6) << profile;  // not the -1e30 of an unfactorisable end
     EXPECT_GT(fit.hyperparameters.noise_sigma_db, 0.5) << profile;
     EXPECT_LT(fit.hyperparameters.noise_sigma_db, 3.0) << profile;
   }
