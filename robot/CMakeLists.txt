@@ -6,6 +6,7 @@ add_library(auf_robot
   src/inflation/inflation.cpp
   src/map_discovery/discovery.cpp
   src/map_discovery/laser.cpp
+  src/map_discovery/pose_graph.cpp
   src/map_discovery/scan_matcher.cpp
   src/motion/motion.cpp
   src/motion/survey_execution.cpp

@@ -13,7 +13,7 @@ auf_add_test_suite(core
           core/localization_test.cpp core/dataset_formats_test.cpp core/bssid_pairing_test.cpp
           core/fingerprint_export_test.cpp
   LIBS auf_core)
-auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp robot/radio_test.cpp robot/studies_test.cpp robot/inflation_free_space_test.cpp robot/segmentation_test.cpp robot/map_discovery_test.cpp robot/coverage_planner_test.cpp robot/motion_test.cpp robot/survey_execution_test.cpp LIBS auf_robot)
+auf_add_test_suite(robot SOURCES robot/floor_generator_test.cpp robot/radio_test.cpp robot/studies_test.cpp robot/inflation_free_space_test.cpp robot/segmentation_test.cpp robot/map_discovery_test.cpp robot/pose_graph_test.cpp robot/coverage_planner_test.cpp robot/motion_test.cpp robot/survey_execution_test.cpp LIBS auf_robot)
 auf_add_test_suite(render
   SOURCES render/image_test.cpp render/chart_test.cpp render/image_diff_test.cpp
           render/map_view_test.cpp render/height_field_test.cpp

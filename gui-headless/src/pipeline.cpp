@@ -126,6 +126,11 @@ void DiscoverFloor(RunWriter& writer, Metrics& metrics, const Floor& floor, Rng 
   metrics.Set(prefix + ".odometry_error_final_m", result.odometry_error_final_m);
   metrics.Set(prefix + ".scans", result.scans_mapped);
   metrics.Set(prefix + ".matches_accepted", result.matches_accepted);
+  metrics.Set(prefix + ".loop_closures", result.loop_closures);
+  metrics.Set(prefix + ".loop_closures_dropped", result.loop_closures_dropped);
+  metrics.Set(prefix + ".online_free_cell_accuracy", result.online_agreement.free_cell_accuracy);
+  metrics.Set(prefix + ".online_wall_cell_accuracy", result.online_agreement.wall_cell_accuracy);
+  metrics.Set(prefix + ".online_pose_error_mean_m", result.online_pose_error_mean_m);
   metrics.Set(prefix + ".complete", result.complete ? 1.0 : 0.0);
   const double seconds = watch.Seconds();
   metrics.Set("compute." + name + ".discovery_s", seconds);

@@ -81,6 +81,11 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   state.counters["complete"] = result.complete ? 1 : 0;
   state.counters["odometry_scale"] = result.odometry_scale;
   state.counters["calibration_stretches"] = result.calibration_stretches;
+  // The pose graph against the map built online (before it).
+  state.counters["online_wall_cell_accuracy"] = result.online_agreement.wall_cell_accuracy;
+  state.counters["online_pose_error_mean_m"] = result.online_pose_error_mean_m;
+  state.counters["loop_closures"] = result.loop_closures;
+  state.counters["loop_closures_dropped"] = result.loop_closures_dropped;
 }
 
 BENCHMARK_CAPTURE(BM_FreeSpaceImage, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "auf/core/error.hpp"
 #include "auf/robot/map_discovery/discovery.hpp"
@@ -27,17 +28,13 @@ OccupancyGrid Hall() {
   return map;
 }
 
-// Two 4 x 8 m rooms joined by a bare 16 m corridor 2 m wide, a 1 m unknown margin: along the
-// corridor only its ends pin the position.
-OccupancyGrid Dumbbell() {
-  const double res = 0.05;
-  OccupancyGrid map(520, 200, res, Pose2d{Point2d(-1, -1), 0}, OccupancyGrid::kUnknown);
-  auto inside = [](const Point2d& p) {
-    const bool room = (p.x() > 0 && p.x() < 4) || (p.x() > 20 && p.x() < 24);
-    return p.x() > 0 && p.x() < 24 && ((room && p.y() > 0 && p.y() < 8) || (p.y() > 3 && p.y() < 5));
-  };
-  for (int r = 0; r < 200; ++r) {
-    for (int c = 0; c < 520; ++c) {
+// A w x h cell map at 5 cm from (-1, -1) m: free where `inside`, 0.1 m walls around it, unknown
+// elsewhere.
+template <typename Inside>
+OccupancyGrid Walled(int w, int h, Inside inside) {
+  OccupancyGrid map(w, h, 0.05, Pose2d{Point2d(-1, -1), 0}, OccupancyGrid::kUnknown);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
       const Point2d p = map.CellCenter({c, r});
       bool wall = false;
       for (const Point2d& d : {Point2d(0.1, 0), Point2d(-0.1, 0), Point2d(0, 0.1), Point2d(0, -0.1)}) wall = wall || inside(p + d);
@@ -46,6 +43,24 @@ OccupancyGrid Dumbbell() {
     }
   }
   return map;
+}
+
+// Two 4 x 8 m rooms joined by a bare 16 m corridor 2 m wide, a 1 m unknown margin: along the
+// corridor only its ends pin the position.
+OccupancyGrid Dumbbell() {
+  return Walled(520, 200, [](const Point2d& p) {
+    const bool room = (p.x() > 0 && p.x() < 4) || (p.x() > 20 && p.x() < 24);
+    return p.x() > 0 && p.x() < 24 && ((room && p.y() > 0 && p.y() < 8) || (p.y() > 3 && p.y() < 5));
+  });
+}
+
+// A ring corridor 2 m wide around a 12 x 8 m block (outer 16 x 12 m), a 1 m unknown margin.
+OccupancyGrid Ring() {
+  return Walled(360, 280, [](const Point2d& p) {
+    const bool outer = p.x() > 0 && p.x() < 16 && p.y() > 0 && p.y() < 12;
+    const bool block = p.x() > 2 && p.x() < 14 && p.y() > 2 && p.y() < 10;
+    return outer && !block;
+  });
 }
 
 TEST(Laser, RangesMatchTheGeometryWithinTheNoise) {
@@ -288,6 +303,37 @@ TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   EXPECT_THROW(remap.Validate(), ConfigError);
 }
 
+TEST(MapDiscovery, ThePoseGraphKeepsAGoodOnlineMapAsGoodAsItWas) {
+  // Around the ring the online matches are right to a few centimetres; the graph, built from
+  // the same matches (edges from the scans that drew the walls matched) and the odometry, must
+  // not spoil them. (Edges from each scan's predecessor instead, the matches' information
+  // chained, lost 6-26 % of the walls on seeds 1-4; one source per scan instead of 8 loses 8 %
+  // and 48 % on seeds 2 and 3, and fails here.)
+  const OccupancyGrid truth = Ring();
+  const Pose2d start{Point2d(1, 6), M_PI / 2};
+  DiscoveryResult seed2;
+  for (std::uint64_t seed : {2, 3}) {
+    Rng rng(seed);
+    const DiscoveryResult r = DiscoverMap(truth, start, DiscoveryParams{}, rng);
+    EXPECT_GT(r.online_agreement.wall_cell_accuracy, 0.95) << seed;
+    EXPECT_GT(r.agreement.wall_cell_accuracy, r.online_agreement.wall_cell_accuracy - 0.01) << seed;
+    EXPECT_LT(r.pose_error_mean_m, r.online_pose_error_mean_m + 0.01) << seed;
+    EXPECT_LT(r.pose_error_max_m, 0.08) << seed;
+    EXPECT_GT(r.pose_graph_shift_mean_m, 0) << seed;  // the graph did run
+    if (seed == 2) seed2 = r;
+  }
+  // Without the graph the online map is the result, unchanged by the graph's bookkeeping.
+  DiscoveryParams off;
+  off.loop_closure.enabled = false;
+  Rng rng(2);
+  const DiscoveryResult without = DiscoverMap(truth, start, off, rng);
+  EXPECT_EQ(without.map.cells(), seed2.online_map.cells());
+  EXPECT_EQ(without.agreement.wall_cell_accuracy, seed2.online_agreement.wall_cell_accuracy);
+  EXPECT_EQ(without.pose_error_mean_m, seed2.online_pose_error_mean_m);
+  EXPECT_EQ(without.loop_closures, 0);
+  EXPECT_EQ(without.pose_graph_shift_mean_m, 0);
+}
+
 TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   const OccupancyGrid truth = Hall();
   Rng rng(11);
@@ -335,6 +381,12 @@ TEST(MapDiscovery, RejectsAStartInAWallAndBadParams) {
   DiscoveryParams bad;
   bad.speed_mps = 0;
   EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad, rng), ConfigError);
+  DiscoveryParams no_closures;
+  no_closures.loop_closure.every_scans = 0;
+  EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, no_closures, rng), ConfigError);
+  DiscoveryParams bad_solver;
+  bad_solver.loop_closure.optimizer.initial_damping = 0;
+  EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_solver, rng), ConfigError);
 }
 
 }  // namespace

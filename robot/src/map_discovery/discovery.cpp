@@ -16,9 +16,38 @@
 
 namespace auf::robot {
 
+void LoopClosureParams::Validate() const {
+  auto require = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw ConfigError(std::string("LoopClosureParams.") + field + " = " + std::to_string(value) + ": " + rule);
+  };
+  require(match_information_scale > 0, "match_information_scale", match_information_scale, "must be > 0");
+  require(online_information_scale > 0, "online_information_scale", online_information_scale, "must be > 0");
+  require(min_source_points >= 1, "min_source_points", min_source_points, "must be >= 1");
+  require(max_sources_per_scan >= 0, "max_sources_per_scan", max_sources_per_scan, "must be >= 0");
+  require(solve_every_scans >= 1, "solve_every_scans", solve_every_scans, "must be >= 1");
+  require(solve_gap_fraction >= 0, "solve_gap_fraction", solve_gap_fraction, "must be >= 0");
+  require(search_radius_m >= 0, "search_radius_m", search_radius_m, "must be >= 0");
+  require(min_travel_m >= 0, "min_travel_m", min_travel_m, "must be >= 0");
+  require(every_scans >= 1, "every_scans", every_scans, "must be >= 1");
+  require(candidates_per_scan >= 0, "candidates_per_scan", candidates_per_scan, "must be >= 0");
+  require(submap_scans >= 0, "submap_scans", submap_scans, "must be >= 0");
+  require(search_xy_m >= 0 && search_xy_step_m > 0, "search_xy_m", search_xy_m, "must be >= 0 with a step > 0");
+  require(search_yaw_rad >= 0 && search_yaw_step_rad > 0, "search_yaw_rad", search_yaw_rad,
+          "must be >= 0 with a step > 0");
+  require(search_point_stride >= 1, "search_point_stride", search_point_stride, "must be >= 1");
+  require(min_inlier_fraction >= 0 && min_inlier_fraction <= 1, "min_inlier_fraction", min_inlier_fraction,
+          "must be in [0, 1]");
+  require(max_rms_m > 0, "max_rms_m", max_rms_m, "must be > 0");
+  require(min_points_weakest >= 0, "min_points_weakest", min_points_weakest, "must be >= 0");
+  require(huber >= 0, "huber", huber, "must be >= 0");
+  require(closure_gate > 0, "closure_gate", closure_gate, "must be > 0");
+  optimizer.Validate();
+}
+
 void DiscoveryParams::Validate() const {
   laser.Validate();
   odometry.Validate();
+  loop_closure.Validate();
   auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) throw ConfigError(std::string("DiscoveryParams.") + field + " = " + std::to_string(value) + ": " + rule);
   };
@@ -91,18 +120,6 @@ MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& t
 }
 
 namespace {
-
-Pose2d Compose(const Pose2d& a, const Pose2d& b) {
-  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
-  return {a.position_m + Point2d(c * b.position_m.x() - s * b.position_m.y(), s * b.position_m.x() + c * b.position_m.y()),
-          WrapAngle(a.yaw_rad + b.yaw_rad)};
-}
-
-Pose2d Between(const Pose2d& a, const Pose2d& b) {  // a^-1 * b
-  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
-  const Point2d d = b.position_m - a.position_m;
-  return {Point2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y()), WrapAngle(b.yaw_rad - a.yaw_rad)};
-}
 
 // Log-odds occupancy grid over the truth's geometry.
 class LogOddsGrid {
@@ -230,6 +247,196 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ScanCloud(const LaserScan& scan, const Pose2
                                    static_cast<float>(pose.position_m.y() + range * std::sin(angle)), 0.0f));
   }
   return cloud;
+}
+
+// End points of every `stride`-th beam with a return up to `max_range_m`, in the robot frame.
+std::vector<Point2d> RobotFramePoints(const LaserScan& scan, const LaserParams& laser, int stride, double max_range_m) {
+  std::vector<Point2d> points;
+  const double step = laser.AngleStepRad();
+  for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(stride)) {
+    const double range = scan.ranges_m[k];
+    if (range <= 0 || range > max_range_m) continue;
+    const double angle = -laser.fov_rad / 2 + static_cast<double>(k) * step;
+    points.emplace_back(range * std::cos(angle), range * std::sin(angle));
+  }
+  return points;
+}
+
+// What the pose graph keeps of each mapped scan.
+struct MappedScan {
+  LaserScan scan;
+  Pose2d odometry;                 // the odometry's reading at the scan
+  double travel_m = 0;             // the odometry's distance driven so far
+  double moved_m = 0, turned_rad = 0;  // its path length and turning since the previous scan
+  double variance_m2 = 0, variance_rad2 = 0;  // the motion model's noise over that motion
+  Pose2d online;                   // the online estimate (after its scan-to-map match)
+  bool matched = false;            // whether that match was accepted
+  std::vector<ScanMatch::Source> sources;  // its information by the scans that drew the walls matched
+};
+
+struct GraphRefinement {
+  std::vector<Pose2d> poses;
+  int closures = 0, closures_dropped = 0, scan_edges = 0;
+};
+
+// The map-frame information of a match on (x, y, yaw) in the frame of the matched pose (the pose
+// graph's error frame): J^T Omega J with J = diag(R(yaw), 1).
+Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) {
+  Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
+  j.topLeftCorner<2, 2>() << std::cos(yaw_rad), -std::sin(yaw_rad), std::sin(yaw_rad), std::cos(yaw_rad);
+  return j.transpose() * information * j;
+}
+
+// The pose graph over the mapped scans (LoopClosureParams), built scan by scan from `start`:
+// each new scan is placed by its match to the one before (or its odometry), looks for closures
+// around that estimate, and the graph is solved whenever a closure disagrees with it, so that the
+// next candidates are searched around poses that the closures so far have corrected.
+GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double odometry_scale,
+                                    const DiscoveryParams& params) {
+  const LoopClosureParams& lc = params.loop_closure;
+  const OdometryParams& od = params.odometry;
+  const double first_angle = -params.laser.fov_rad / 2, angle_step = params.laser.AngleStepRad();
+  const int n = static_cast<int>(scans.size());
+  const double reach = params.matching.max_range_m;
+  auto walls_around = [&](const Point2d& centre) {
+    return WallMap(centre - Point2d(reach, reach), Point2d(2 * reach, 2 * reach));
+  };
+  auto at = [](auto& v, int k) -> auto& { return v[static_cast<std::size_t>(k)]; };
+  GraphRefinement out;
+  PoseGraph graph;
+  graph.AddNode(scans.front().online);
+  // `chain` composes the consecutive scans' measurements from the first scan: locally
+  // consistent poses for the scan-to-scan matches and the closures' neighbourhoods.
+  std::vector<Pose2d> chain{scans.front().online};
+  std::vector<std::size_t> closure_edges;  // indices into graph.edges()
+  ScanMatchParams consecutive = params.matching;
+  consecutive.search_yaw_rad = 0;  // the odometry's heading is within Gauss-Newton's reach over one step
+  ScanMatchParams closing = params.matching;
+  closing.search_xy_m = lc.search_xy_m;
+  closing.search_xy_step_m = lc.search_xy_step_m;
+  closing.search_yaw_rad = lc.search_yaw_rad;
+  closing.search_yaw_step_rad = lc.search_yaw_step_rad;
+  closing.search_point_stride = lc.search_point_stride;
+  closing.prior_sigma_m = 10.0;  // no pull towards the estimate
+  closing.prior_sigma_rad = 10.0;
+  closing.degenerate_min_points = 0;
+  closing.min_inlier_fraction = lc.min_inlier_fraction;
+  closing.max_correction_m = 1.5 * lc.search_xy_m + 0.05;
+  closing.max_correction_rad = 1.5 * lc.search_yaw_rad + 0.02;
+  // Solved while it is built, when a closure disagreed: at most every solve_every_scans scans,
+  // or solve_gap_fraction of the scans so far.
+  bool pending = false;
+  int solved_at = 0;
+  PoseGraphParams intermediate = lc.optimizer;
+  intermediate.max_iterations = std::min(intermediate.max_iterations, 10);
+  for (int k = 1; k < n; ++k) {
+    const MappedScan& s = at(scans, k);
+    const std::vector<Point2d> points =
+        RobotFramePoints(s.scan, params.laser, params.matching.beam_stride, params.matching.max_range_m);
+    Pose2d odometry = RelativePose(at(scans, k - 1).odometry, s.odometry);
+    odometry.position_m *= odometry_scale;
+    // The motion model's noise, the calibration's residual scale error, the turns' uncalibrated
+    // scale error, and the heading noise's sideways effect along the way.
+    const double var_yaw = s.variance_rad2 + std::pow(od.rotation_scale_error * s.turned_rad, 2) + 1e-6;
+    const double var_xy = s.variance_m2 + std::pow(od.translation_scale_error * s.moved_m, 2) +
+                          s.moved_m * s.moved_m * var_yaw / 3 + 1e-6;
+    // The new node starts where the online estimate puts it from the previous scan.
+    const Pose2d step = s.matched ? RelativePose(at(scans, k - 1).online, s.online) : odometry;
+    graph.AddNode(ComposePoses(at(graph.poses(), k - 1), step));
+    graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0});
+    // Each scan whose walls the online match used: an edge from it, with the information of the
+    // end points that matched its walls (firm across a corridor and in heading, weak along it).
+    int sources = 0;
+    for (const ScanMatch::Source& source : s.sources) {  // most points first
+      if (sources >= lc.max_sources_per_scan) break;
+      if (source.source < 0 || source.source >= k || source.points < lc.min_source_points) continue;
+      ++sources;
+      graph.AddEdge({source.source, k, RelativePose(at(scans, source.source).online, s.online),
+                     lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber});
+    }
+    if (lc.scan_to_scan) {
+      const Pose2d& before = chain.back();
+      WallMap walls = walls_around(before.position_m);
+      AddScanToWallMap(walls, at(scans, k - 1).scan.ranges_m, before, first_angle, angle_step, params.mapping_beam_stride);
+      consecutive.prior_sigma_m = std::sqrt(var_xy);
+      consecutive.prior_sigma_rad = std::sqrt(var_yaw);
+      const ScanMatch match = MatchScan(walls, points, ComposePoses(before, odometry), consecutive);
+      if (match.accepted) {
+        graph.AddEdge({k - 1, k, RelativePose(before, match.pose),
+                       lc.match_information_scale * InPoseFrame(match.information, match.pose.yaw_rad), lc.huber});
+        ++out.scan_edges;
+      }
+    }
+    chain.push_back(ComposePoses(chain.back(), step));
+    if (k % lc.every_scans != 0) continue;
+    // Loop closures around the current estimate.
+    const Pose2d here = at(graph.poses(), k);
+    std::vector<std::pair<double, int>> near;
+    for (int i = 0; i < k && at(scans, i).travel_m <= s.travel_m - lc.min_travel_m; ++i) {
+      const double d = (at(graph.poses(), i).position_m - here.position_m).norm();
+      if (d <= lc.search_radius_m) near.emplace_back(d, i);
+    }
+    std::sort(near.begin(), near.end());
+    std::vector<int> chosen;
+    for (const auto& [d, i] : near) {
+      if (static_cast<int>(chosen.size()) >= lc.candidates_per_scan) break;
+      bool distinct = true;
+      for (int c : chosen) distinct = distinct && std::abs(at(scans, c).travel_m - at(scans, i).travel_m) >= lc.min_travel_m;
+      if (distinct) chosen.push_back(i);
+    }
+    bool disagrees = false;
+    for (int i : chosen) {
+      const Pose2d anchor = at(graph.poses(), i);
+      WallMap neighbourhood = walls_around(anchor.position_m);
+      for (int q = std::max(0, i - lc.submap_scans); q <= std::min(k - 1, i + lc.submap_scans); ++q) {
+        const Pose2d pose = ComposePoses(anchor, RelativePose(at(chain, i), at(chain, q)));
+        AddScanToWallMap(neighbourhood, at(scans, q).scan.ranges_m, pose, first_angle, angle_step, params.mapping_beam_stride);
+      }
+      const ScanMatch closure = MatchScan(neighbourhood, points, here, closing);
+      if (!closure.accepted || closure.inlier_fraction < lc.min_inlier_fraction || closure.rms_m > lc.max_rms_m ||
+          closure.points_weakest < lc.min_points_weakest) {
+        continue;
+      }
+      const PoseGraphEdge edge{i, k, RelativePose(anchor, closure.pose),
+                               lc.match_information_scale * InPoseFrame(closure.information, closure.pose.yaw_rad), lc.huber};
+      const Eigen::Vector3d error = graph.Error(edge);
+      disagrees = disagrees || std::sqrt(error.dot(edge.information * error)) > lc.closure_gate;
+      graph.AddEdge(edge);
+      closure_edges.push_back(graph.edges().size() - 1);
+    }
+    pending = pending || disagrees;
+    // The gap grows with the graph, whose solves grow dearer: a bounded number of them per run.
+    const int gap = std::max(lc.solve_every_scans, static_cast<int>(lc.solve_gap_fraction * k));
+    if (pending && k - solved_at >= gap) {
+      graph.Optimize(intermediate);
+      pending = false;
+      solved_at = k;
+    }
+  }
+  graph.Optimize(lc.optimizer);
+  // Closures that the solution explains badly were false (a corridor's repeated doors): dropped,
+  // and the graph solved once more without them.
+  std::vector<bool> drop(graph.edges().size(), false);
+  for (std::size_t e : closure_edges) {
+    const PoseGraphEdge& edge = graph.edges()[e];
+    const Eigen::Vector3d error = graph.Error(edge);
+    if (std::sqrt(error.dot(edge.information * error)) > lc.closure_gate) {
+      drop[e] = true;
+      ++out.closures_dropped;
+    }
+  }
+  out.closures = static_cast<int>(closure_edges.size()) - out.closures_dropped;
+  if (out.closures_dropped > 0) {
+    PoseGraph pruned;
+    for (const Pose2d& p : graph.poses()) pruned.AddNode(p);
+    for (std::size_t e = 0; e < graph.edges().size(); ++e) {
+      if (!drop[e]) pruned.AddEdge(graph.edges()[e]);
+    }
+    pruned.Optimize(lc.optimizer);
+    graph = std::move(pruned);
+  }
+  out.poses = graph.poses();
+  return out;
 }
 
 // The exploration planner's coarse lattice over the map: `factor` x `factor` map cells each.
@@ -514,24 +721,25 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     pinned_scan = result.scans_mapped;
   };
 
+  // The pose graph's record of every mapped scan, and the odometry's motion since the last one.
+  const bool refine = params.loop_closure.enabled && params.matcher == ScanMatcher::kWallSegments;
+  std::vector<MappedScan> mapped;
+  MappedScan since_scan;
+
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
     if (params.matcher == ScanMatcher::kWallSegments && result.scans_mapped > 0) {
       // The matched end points in the robot frame.
       ScanMatchParams m = params.matching;
-      std::vector<Point2d> points;
-      const double step = params.laser.AngleStepRad();
-      for (std::size_t k = 0; k < scan.ranges_m.size(); k += static_cast<std::size_t>(m.beam_stride)) {
-        const double range = scan.ranges_m[k];
-        if (range <= 0 || range > m.max_range_m) continue;
-        const double angle = -params.laser.fov_rad / 2 + static_cast<double>(k) * step;
-        points.emplace_back(range * std::cos(angle), range * std::sin(angle));
-      }
+      m.information_by_source = refine;
+      const std::vector<Point2d> points = RobotFramePoints(scan, params.laser, m.beam_stride, m.max_range_m);
       // The gate widens with the travel since the last accepted match (odometry drifts meanwhile).
       m.max_correction_m += params.gate_growth_m_per_m * unmatched_m;
       m.max_correction_rad += params.gate_growth_rad_per_m * unmatched_m;
       const ScanMatch match = MatchScan(walls, points, estimate, m);
       if (match.accepted) {
+        since_scan.matched = true;
+        since_scan.sources = match.sources;
         correction_sum_m += (match.pose.position_m - estimate.position_m).norm();
         estimate = match.pose;
         ++result.matches_accepted;
@@ -594,8 +802,16 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       }
     }
     grid.Integrate(scan, estimate, result.scans_mapped);
+    if (refine) {
+      since_scan.scan = scan;
+      since_scan.odometry = odometry;
+      since_scan.travel_m = odometry_travel_m;
+      since_scan.online = estimate;
+      mapped.push_back(std::move(since_scan));
+      since_scan = MappedScan{};
+    }
     AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
-                     params.mapping_beam_stride);
+                     params.mapping_beam_stride, 0.1, result.scans_mapped);
     ++result.scans_mapped;
     mark_visited(estimate.position_m);
     result.true_path.push_back({t, true_pose});
@@ -627,12 +843,23 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       return false;
     }
     const Pose2d odometry_next = SampleOdometry(true_pose, next, odometry, params.odometry, odometry_rng);
-    Pose2d moved = Between(odometry, odometry_next);
+    Pose2d moved = RelativePose(odometry, odometry_next);
     moved.position_m *= odometry_scale;
-    estimate = Compose(estimate, moved);
+    estimate = ComposePoses(estimate, moved);
     // What the robot decides from (the gate's growth, when to scan, when to replan) is its own
     // odometry's reading of the motion, never the true one.
     const double moved_m = (odometry_next.position_m - odometry.position_m).norm();
+    {
+      // The motion model's variance of this step (OdometryParams' alphas).
+      const double turned = std::abs(WrapAngle(odometry_next.yaw_rad - odometry.yaw_rad));
+      const OdometryParams& od = params.odometry;
+      since_scan.moved_m += moved_m;
+      since_scan.turned_rad += turned;
+      since_scan.variance_m2 += od.translation_from_translation * moved_m * moved_m +
+                                od.translation_from_rotation * turned * turned;
+      since_scan.variance_rad2 += od.rotation_from_rotation * turned * turned +
+                                  od.rotation_from_translation * moved_m * moved_m;
+    }
     odometry = odometry_next;
     result.path_length_m += (next.position_m - true_pose.position_m).norm();
     odometry_travel_m += moved_m;
@@ -697,7 +924,31 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   }
   result.time_s = t;
   result.map = grid.ToMap(truth);
-  result.agreement = CompareMaps(result.map, truth);
+  result.online_map = result.map;
+  result.agreement = result.online_agreement = CompareMaps(result.map, truth);
+  result.online_pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
+  if (refine && mapped.size() > 1) {
+    const GraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
+    result.loop_closures = refined.closures;
+    result.loop_closures_dropped = refined.closures_dropped;
+    result.scan_to_scan_edges = refined.scan_edges;
+    // Every scan mapped once more, at its optimised pose.
+    LogOddsGrid remapped(truth, params);
+    pose_error_sum = 0;
+    result.pose_error_max_m = 0;
+    double shift_sum = 0;
+    for (std::size_t k = 0; k < mapped.size(); ++k) {
+      remapped.Integrate(mapped[k].scan, refined.poses[k], static_cast<int>(k));
+      shift_sum += (refined.poses[k].position_m - mapped[k].online.position_m).norm();
+      result.estimated_path[k].pose = refined.poses[k];
+      const double error = (refined.poses[k].position_m - result.true_path[k].pose.position_m).norm();
+      pose_error_sum += error;
+      result.pose_error_max_m = std::max(result.pose_error_max_m, error);
+    }
+    result.pose_graph_shift_mean_m = shift_sum / static_cast<double>(mapped.size());
+    result.map = remapped.ToMap(truth);
+    result.agreement = CompareMaps(result.map, truth);
+  }
   result.pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
   result.odometry_scale = odometry_scale;

@@ -25,6 +25,7 @@ void ScanMatchParams::Validate() const {
   require(search_xy_m >= 0 && search_xy_step_m > 0, "search_xy_m", search_xy_m, "must be >= 0 with a step > 0");
   require(search_yaw_rad >= 0 && search_yaw_step_rad > 0, "search_yaw_rad", search_yaw_rad,
           "must be >= 0 with a step > 0");
+  require(search_point_stride >= 1, "search_point_stride", search_point_stride, "must be >= 1");
   require(iterations >= 1, "iterations", iterations, "must be >= 1");
   require(degenerate_min_points >= 0, "degenerate_min_points", degenerate_min_points, "must be >= 0");
   require(max_correction_m > 0, "max_correction_m", max_correction_m, "must be > 0");
@@ -47,7 +48,7 @@ WallMap::WallMap(const Point2d& origin_m, const Point2d& size_m, double bucket_m
   buckets_.assign(static_cast<std::size_t>(w_) * h_ * per_bucket_, -1);
 }
 
-void WallMap::Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint) {
+void WallMap::Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint, int source) {
   const Point2d t = b - a;
   if (t.norm() < 1e-6) return;
   Point2d n = Point2d(-t.y(), t.x()).normalized();
@@ -64,7 +65,7 @@ void WallMap::Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint) 
         if (slots[k] >= 0) continue;
         if (index < 0) {
           index = static_cast<int>(segments_.size());
-          segments_.push_back({a, b, n});
+          segments_.push_back({a, b, n, source});
         }
         slots[k] = index;
         break;
@@ -100,11 +101,12 @@ WallMap::Residual WallMap::ResidualAt(const Point2d& p, const Point2d& viewpoint
   out.distance_m = std::sqrt(best);
   out.value_m = nearest->normal.dot(p - nearest->a);
   out.direction = nearest->normal;
+  out.source = nearest->source;
   return out;
 }
 
 void AddScanToWallMap(WallMap& walls, const std::vector<float>& ranges_m, const Pose2d& pose, double first_angle_rad,
-                      double angle_step_rad, int beam_stride, double max_gap_m) {
+                      double angle_step_rad, int beam_stride, double max_gap_m, int source) {
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
   auto end_point = [&](std::size_t k) {
     const double angle = first_angle_rad + static_cast<double>(k) * angle_step_rad;
@@ -122,17 +124,18 @@ void AddScanToWallMap(WallMap& walls, const std::vector<float>& ranges_m, const 
     // Grazing views (the segment nearly along the beam) place a wall badly.
     const Point2d beam = (0.5 * (a + b) - pose.position_m).normalized();
     if (length > 0 && std::abs(beam.dot((b - a) / length)) > 0.97) continue;
-    walls.Add(a, b, pose.position_m);
+    walls.Add(a, b, pose.position_m, source);
   }
 }
 
 namespace {
 
 // Correlative score of a pose: a Gaussian of the wall distance, summed over the points.
-double Score(const WallMap& walls, const std::vector<Point2d>& points, const Pose2d& pose, double sigma_m) {
+double Score(const WallMap& walls, const std::vector<Point2d>& points, const Pose2d& pose, double sigma_m, int stride) {
   const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
   double score = 0;
-  for (const Point2d& q : points) {
+  for (std::size_t k = 0; k < points.size(); k += static_cast<std::size_t>(stride)) {
+    const Point2d& q = points[k];
     const Point2d p = pose.position_m + Point2d(c * q.x() - s * q.y(), s * q.x() + c * q.y());
     const WallMap::Residual residual = walls.ResidualAt(p, pose.position_m);
     if (!residual.valid) continue;
@@ -152,7 +155,7 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
   // 1. Correlative search on a coarse lattice around the guess.
   // Strictly better scores only, so ties keep the guess.
   Pose2d best = guess;
-  double best_score = Score(walls, points_robot, guess, params.outlier_m / 3);
+  double best_score = Score(walls, points_robot, guess, params.outlier_m / 3, params.search_point_stride);
   const int nyaw = static_cast<int>(std::floor(params.search_yaw_rad / params.search_yaw_step_rad));
   const int nxy = static_cast<int>(std::floor(params.search_xy_m / params.search_xy_step_m));
   for (int k = -nyaw; k <= nyaw; ++k) {
@@ -160,7 +163,7 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
       for (int j = -nxy; j <= nxy; ++j) {
         const Pose2d candidate{guess.position_m + params.search_xy_step_m * Point2d(i, j),
                                WrapAngle(guess.yaw_rad + k * params.search_yaw_step_rad)};
-        const double score = Score(walls, points_robot, candidate, params.outlier_m / 3);
+        const double score = Score(walls, points_robot, candidate, params.outlier_m / 3, params.search_point_stride);
         if (score > best_score) {
           best_score = score;
           best = candidate;
@@ -209,8 +212,28 @@ ScanMatch MatchScan(const WallMap& walls, const std::vector<Point2d>& points_rob
     out.iterations = iteration + 1;
     if (step.head<2>().norm() < 1e-4 && std::abs(step(2)) < 1e-5) break;
   }
+  if (params.information_by_source) {
+    // The information at the result, by the matched segments' sources.
+    const double c = std::cos(x(2)), s = std::sin(x(2));
+    for (const Point2d& q : points_robot) {
+      const Point2d rotated(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+      const WallMap::Residual residual = walls.ResidualAt(Point2d(x(0), x(1)) + rotated, Point2d(x(0), x(1)));
+      if (!residual.valid || residual.distance_m > params.outlier_m) continue;
+      const double w = wp * std::min(1.0, params.huber_m / std::max(std::abs(residual.value_m), 1e-12));
+      const Point2d& g = residual.direction;
+      const Eigen::Vector3d J(g.x(), g.y(), -g.x() * rotated.y() + g.y() * rotated.x());
+      auto it = std::find_if(out.sources.begin(), out.sources.end(),
+                             [&](const ScanMatch::Source& e) { return e.source == residual.source; });
+      if (it == out.sources.end()) it = out.sources.insert(out.sources.end(), ScanMatch::Source{residual.source, 0, Eigen::Matrix3d::Zero()});
+      ++it->points;
+      it->information += w * J * J.transpose();
+    }
+    std::stable_sort(out.sources.begin(), out.sources.end(),
+                     [](const ScanMatch::Source& a, const ScanMatch::Source& b) { return a.points > b.points; });
+  }
   out.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points_robot.size());
   out.rms_m = inliers ? std::sqrt(squared_sum / inliers) : 0.0;
+  out.information = data_information;
   Point2d correction = Point2d(x(0), x(1)) - guess.position_m;
   // How firmly the walls pin the position along the correction, in end points (the data's
   // information along it, the heading marginalised out, times point_sigma_m^2): a bare corridor

@@ -19,6 +19,7 @@
 #include "auf/core/types/geometry.hpp"
 #include "auf/core/types/occupancy_grid.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
+#include "auf/robot/map_discovery/pose_graph.hpp"
 #include "auf/robot/map_discovery/scan_matcher.hpp"
 
 namespace auf::robot {
@@ -28,6 +29,75 @@ enum class ScanMatcher {
   kWallSegments,   ///< Point-to-line Gauss-Newton against the mapped wall segments, with an odometry prior (default).
   kPclIcp,         ///< PCL point-to-point ICP against wall surface points (drifts on long floors, kept to compare).
   kNone,           ///< Odometry only.
+};
+
+/// Pose-graph SLAM over the exploration's scans, after it ends (kWallSegments only). Every mapped
+/// scan is a node. Consecutive scans are joined by their odometry (the motion model's covariance,
+/// the learned scale). Each online scan-to-map match becomes edges from the scans that drew the
+/// walls it matched (ScanMatch::sources), with the information of the end points on each one's
+/// walls: firm across a corridor and in heading, weak along it. The graph is built scan by scan:
+/// every few scans the newest looks for a loop closure, a match against the neighbourhood of a
+/// scan mapped at least min_travel_m of driving earlier within search_radius_m of the graph's
+/// estimate, accepted only when the walls pin it in every direction; closures the graph disagrees
+/// with are solved in soon after, so that later candidates are searched around corrected poses.
+/// Closures the final solution still contradicts are dropped, and the optimised poses map every
+/// scan once more.
+///
+/// Online scan-to-map matching pulls a robot that returns to a part of the map drawn while it was
+/// off into that part's frame, and nothing undoes it later; the graph weighs each such return
+/// against the odometry and every other closure. Default floors, exploration seeds 1-6: walls
+/// right 0.70 -> 0.76 (3F; free cells 96.6 -> 96.9 %) and 0.64 -> 0.61 (6F; 97.1 -> 97.0 %), see
+/// the README.
+struct LoopClosureParams {
+  bool enabled = true;
+  /// Scan-match Hessians (end points at ScanMatchParams::point_sigma_m) are scaled by this: the
+  /// end points' errors are not independent (one wall, one range bias), so their information
+  /// does not grow with their number.
+  double match_information_scale = 0.1;
+  /// The online scan-to-map matches enter as edges from the scans that drew the walls they
+  /// matched (ScanMatch::sources, those with at least min_source_points end points), with their
+  /// information times this. It sets how far closures may move what the online matches placed:
+  /// on 3F seeds 1 and 6 (solves every 25 scans) 0.86 / 0.40 of walls right at 0.1, 0.95 / 0.81
+  /// at 0.03 (online 0.77 / 0.35); on 6F seeds 1-6 (mostly with the gap below) 0.64 at 0.1 and
+  /// 0.61 at 0.03 (online 0.64).
+  double online_information_scale = 0.03;
+  /// An edge from the previous scan instead, with the match's whole information, chains the
+  /// matches: around the ring of the unit tests the graph then lost up to 26 % of the walls that
+  /// the online map had right (at a scale of 0.1), and up to 45 % with scan-to-scan edges too.
+  /// Fewer sources than 8 lost up to 48 % there (1), 7 % (2), 0.8 % (5).
+  int min_source_points = 10;
+  int max_sources_per_scan = 8;      ///< The sources with most end points.
+  /// While the graph is built, a closure it disagrees with (Mahalanobis distance above
+  /// closure_gate) is solved in at most this many scans later, or solve_gap_fraction of the
+  /// scans so far when that is more (a solve costs more as the graph grows: with a fixed 25, the
+  /// 12 800 scans of 3F seed 5 took over a quarter of an hour of solves). Solving more often
+  /// corrects more: 3F seeds 1 and 6 had 0.95 / 0.81 of walls right with a fixed 25, 0.89 / 0.54
+  /// with the gap; a cheaper solve (key frames, a supernodal factorisation) would allow both.
+  int solve_every_scans = 25;
+  double solve_gap_fraction = 0.1;
+  /// Also match each scan to the one before, an edge independent of the online map (slower). At
+  /// an online scale of 0.1 with 3 sources it lowered 3F seed 6 from 0.70 to 0.66 of walls right
+  /// and 6F seed 3 from 0.19 to 0.11.
+  bool scan_to_scan = false;
+  double search_radius_m = 2.5;      ///< Loop closure candidates: within this of the scan (graph estimates)...
+  double min_travel_m = 10.0;        ///< ...mapped at least this much driving earlier.
+  int every_scans = 5;               ///< Every n-th scan looks for closures.
+  int candidates_per_scan = 2;       ///< The nearest candidates from distinct earlier visits.
+  int submap_scans = 5;              ///< A candidate's neighbourhood: this many scans either side.
+  double search_xy_m = 0.5;          ///< Correlative search around the graph's estimate.
+  double search_xy_step_m = 0.1;
+  double search_yaw_rad = 0.05;
+  double search_yaw_step_rad = 0.01;
+  int search_point_stride = 4;       ///< The search scores every n-th matched end point.
+  double min_inlier_fraction = 0.7;  ///< Acceptance: most end points on the neighbourhood's walls...
+  double max_rms_m = 0.03;           ///< ...close to them...
+  double min_points_weakest = 25.0;  ///< ...and pinned in every direction (ScanMatch::points_weakest).
+  double huber = 3.0;                ///< Robust kernel of the match edges (Mahalanobis distance).
+  /// After a first solve, closures farther than this from the solution (Mahalanobis distance)
+  /// are dropped and the graph is solved again.
+  double closure_gate = 5.0;
+  PoseGraphParams optimizer;
+  void Validate() const;             ///< Throws ConfigError naming the field.
 };
 
 struct DiscoveryParams {
@@ -58,6 +128,7 @@ struct DiscoveryParams {
   int abandon_frontier_after_failures = 3;  ///< Blocked paths in a row after which their frontier is given up.
   ScanMatcher matcher = ScanMatcher::kWallSegments;
   ScanMatchParams matching;             ///< For kWallSegments.
+  LoopClosureParams loop_closure;       ///< For kWallSegments.
   /// The match gate (ScanMatchParams::max_correction_*) widens by this per metre travelled since
   /// the last accepted match, as the odometry drifts; without it one rejection leads to the next.
   double gate_growth_m_per_m = 0.05;
@@ -111,6 +182,13 @@ struct DiscoveryResult {
   int matches_accepted = 0;            ///< Scans whose match corrected the pose.
   bool complete = false;                ///< No reachable frontier left (else: max_time_s hit).
   MapAgreement agreement;
+  OccupancyGrid online_map;             ///< The map built online, before the pose graph (= map without it).
+  MapAgreement online_agreement;        ///< Its agreement with the truth.
+  int loop_closures = 0;                ///< Closure edges in the pose graph.
+  int loop_closures_dropped = 0;        ///< Found, but dropped as false after the first solve.
+  int scan_to_scan_edges = 0;           ///< Consecutive scans joined by a match (the others by odometry only).
+  double pose_graph_shift_mean_m = 0;   ///< How far the graph moved the scans' poses, on average.
+  double online_pose_error_mean_m = 0;  ///< Of the online estimates (= pose_error_mean_m without the graph).
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.
   double pose_error_max_m = 0;
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.

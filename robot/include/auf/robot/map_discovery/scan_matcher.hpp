@@ -5,6 +5,7 @@
 /// the odometry guess decides the directions the walls leave free (along a bare corridor), where
 /// point-to-point ICP would stick to wherever its nearest neighbours happen to pull.
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "auf/core/types/geometry.hpp"
@@ -31,6 +32,8 @@ struct ScanMatchParams {
   double search_yaw_step_rad = 0.005;
   double search_xy_m = 0.0;
   double search_xy_step_m = 0.05;
+  int search_point_stride = 1;          ///< The correlative search scores every n-th end point.
+  bool information_by_source = false;   ///< Fill ScanMatch::sources.
   int iterations = 15;                  ///< Gauss-Newton iterations at most.
   double min_inlier_fraction = 0.35;    ///< Fewer matched points: the match is rejected.
   /// A position direction the walls pin by fewer end points than this (information times
@@ -77,8 +80,8 @@ class WallMap {
   WallMap(const Point2d& origin_m, const Point2d& size_m, double bucket_m = 0.25, int segments_per_bucket = 6);
 
   /// Adds the segment a-b (map frame), seen from `viewpoint`, to the buckets it crosses that are
-  /// not yet full.
-  void Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint);
+  /// not yet full. `source` names the scan it came from (ScanMatch::sources).
+  void Add(const Point2d& a, const Point2d& b, const Point2d& viewpoint, int source = -1);
 
   /// How far a point, seen from `viewpoint`, lies from the nearest segment within reach that faces
   /// the viewpoint (the two faces of a thin wall are a few centimetres apart, and matching a point
@@ -89,6 +92,7 @@ class WallMap {
     double value_m = 0;
     Point2d direction;
     double distance_m = 0;
+    int source = -1;        ///< The nearest segment's source.
   };
   Residual ResidualAt(const Point2d& p, const Point2d& viewpoint) const;
   std::size_t segment_count() const { return segments_.size(); }
@@ -97,6 +101,7 @@ class WallMap {
  private:
   struct Segment {
     Point2d a, b, normal;  ///< The normal points to the side the segment was seen from.
+    int source = -1;
   };
   int w_ = 0, h_ = 0, per_bucket_ = 0;
   double bucket_m_ = 0;
@@ -109,7 +114,7 @@ class WallMap {
 /// beam) that lie on one surface, i.e. closer than `max_gap_m` plus the beam spacing at their
 /// range and not viewed at a grazing angle.
 void AddScanToWallMap(WallMap& walls, const std::vector<float>& ranges_m, const Pose2d& pose, double first_angle_rad,
-                      double angle_step_rad, int beam_stride, double max_gap_m = 0.1);
+                      double angle_step_rad, int beam_stride, double max_gap_m = 0.1, int source = -1);
 
 struct ScanMatch {
   Pose2d pose;                   ///< The corrected pose (the guess when rejected).
@@ -118,6 +123,18 @@ struct ScanMatch {
   double rms_m = 0;              ///< RMS distance of the inliers to the wall surfaces.
   double points_along_correction = 0;  ///< How firmly the walls pin the correction's direction, in end points.
   double points_weakest = 0;     ///< ...and the position's least pinned direction, in end points.
+  /// The end points' information on (x, y, yaw) in the map frame at the result, without the
+  /// prior (Huber-weighted Gauss-Newton Hessian, end points at point_sigma_m).
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  /// With ScanMatchParams::information_by_source: that information split by the source of the
+  /// segments the end points matched (WallMap::Add), most points first. A pose graph turns each
+  /// into an edge from the scan that drew those walls.
+  struct Source {
+    int source = -1;
+    int points = 0;
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  };
+  std::vector<Source> sources;
   int iterations = 0;
 };
 

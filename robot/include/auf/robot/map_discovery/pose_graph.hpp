@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// A 2-D pose graph (Lu and Milios 1997, in the formulation of Grisetti, Kuemmerle, Stachniss and
+/// Burgard, "A tutorial on graph-based SLAM", 2010): nodes are robot poses, edges relative-pose
+/// measurements with their information matrices, and the poses that explain every edge best are
+/// found by Levenberg-Marquardt on the sparse normal equations (Eigen's sparse Cholesky). Edges
+/// may be robust (Huber on the Mahalanobis distance), so that a false loop closure pulls with a
+/// bounded force. The first node is held fixed (the gauge).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "auf/core/types/geometry.hpp"
+
+namespace auf::robot {
+
+/// X_a^-1 X_b, and X_a X_b, for poses as rigid motions of the plane.
+Pose2d RelativePose(const Pose2d& a, const Pose2d& b);
+Pose2d ComposePoses(const Pose2d& a, const Pose2d& b);
+
+struct PoseGraphEdge {
+  int from = 0, to = 0;
+  Pose2d measured;                 ///< The pose of `to` in the frame of `from`.
+  /// Inverse covariance of the measurement, on (x, y, yaw) in the frame of the measured pose
+  /// (the error is t2v(Z^-1 X_from^-1 X_to)). Must be symmetric positive semi-definite.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  /// Huber threshold on the Mahalanobis distance sqrt(e^T Omega e); 0: quadratic.
+  double huber = 0;
+};
+
+struct PoseGraphParams {
+  int max_iterations = 50;
+  double relative_tolerance = 1e-9;     ///< Stop when the cost falls by less than this share.
+  double initial_damping = 1e-4;        ///< Levenberg-Marquardt lambda, relative to H's diagonal.
+  void Validate() const;                ///< Throws ConfigError naming the field.
+};
+
+struct PoseGraphSummary {
+  int iterations = 0;
+  double initial_cost = 0;              ///< Sum of the edges' (robust) squared Mahalanobis distances, halved.
+  double final_cost = 0;
+  bool converged = false;
+};
+
+class PoseGraph {
+ public:
+  /// Returns the node's index.
+  int AddNode(const Pose2d& initial);
+  /// \throws InputError for an edge naming a missing node or a non-finite value.
+  void AddEdge(const PoseGraphEdge& edge);
+  PoseGraphSummary Optimize(const PoseGraphParams& params = {});
+  double Cost() const;
+  const std::vector<Pose2d>& poses() const { return poses_; }
+  const std::vector<PoseGraphEdge>& edges() const { return edges_; }
+  /// The edge's error, t2v(Z^-1 X_from^-1 X_to), at the current poses.
+  Eigen::Vector3d Error(const PoseGraphEdge& edge) const;
+
+ private:
+  double CostAt(const std::vector<Pose2d>& poses) const;
+  std::vector<Pose2d> poses_;
+  std::vector<PoseGraphEdge> edges_;
+};
+
+}  // namespace auf::robot
