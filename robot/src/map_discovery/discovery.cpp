@@ -269,14 +269,13 @@ struct MappedScan {
   double travel_m = 0;             // the odometry's distance driven so far
   double moved_m = 0, turned_rad = 0;  // its path length and turning since the previous scan
   double variance_m2 = 0, variance_rad2 = 0;  // the motion model's noise over that motion
-  Pose2d online;                   // the online estimate (after its scan-to-map match)
-  bool matched = false;            // whether that match was accepted
-  std::vector<ScanMatch::Source> sources;  // its information by the scans that drew the walls matched
+  Pose2d online;                   // the online estimate (after its scan-to-map match, if accepted)
+  std::vector<ScanMatch::Source> sources;  // that match's information by the scans that drew the walls matched
 };
 
 struct GraphRefinement {
   std::vector<Pose2d> poses;
-  int closures = 0, closures_dropped = 0, scan_edges = 0;
+  int closures = 0, closures_dropped = 0;
 };
 
 // The map-frame information of a match on (x, y, yaw) in the frame of the matched pose (the pose
@@ -305,12 +304,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
   GraphRefinement out;
   PoseGraph graph;
   graph.AddNode(scans.front().online);
-  // `chain` composes the consecutive scans' measurements from the first scan: locally
-  // consistent poses for the scan-to-scan matches and the closures' neighbourhoods.
-  std::vector<Pose2d> chain{scans.front().online};
   std::vector<std::size_t> closure_edges;  // indices into graph.edges()
-  ScanMatchParams consecutive = params.matching;
-  consecutive.search_yaw_rad = 0;  // the odometry's heading is within Gauss-Newton's reach over one step
   ScanMatchParams closing = params.matching;
   closing.search_xy_m = lc.search_xy_m;
   closing.search_xy_step_m = lc.search_xy_step_m;
@@ -331,8 +325,6 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
   intermediate.max_iterations = std::min(intermediate.max_iterations, 10);
   for (int k = 1; k < n; ++k) {
     const MappedScan& s = at(scans, k);
-    const std::vector<Point2d> points =
-        RobotFramePoints(s.scan, params.laser, params.matching.beam_stride, params.matching.max_range_m);
     Pose2d odometry = RelativePose(at(scans, k - 1).odometry, s.odometry);
     odometry.position_m *= odometry_scale;
     // The motion model's noise, the calibration's residual scale error, the turns' uncalibrated
@@ -341,8 +333,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     const double var_xy = s.variance_m2 + std::pow(od.translation_scale_error * s.moved_m, 2) +
                           s.moved_m * s.moved_m * var_yaw / 3 + 1e-6;
     // The new node starts where the online estimate puts it from the previous scan.
-    const Pose2d step = s.matched ? RelativePose(at(scans, k - 1).online, s.online) : odometry;
-    graph.AddNode(ComposePoses(at(graph.poses(), k - 1), step));
+    graph.AddNode(ComposePoses(at(graph.poses(), k - 1), RelativePose(at(scans, k - 1).online, s.online)));
     graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0});
     // Each scan whose walls the online match used: an edge from it, with the information of the
     // end points that matched its walls (firm across a corridor and in heading, weak along it).
@@ -354,21 +345,9 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
       graph.AddEdge({source.source, k, RelativePose(at(scans, source.source).online, s.online),
                      lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber});
     }
-    if (lc.scan_to_scan) {
-      const Pose2d& before = chain.back();
-      WallMap walls = walls_around(before.position_m);
-      AddScanToWallMap(walls, at(scans, k - 1).scan.ranges_m, before, first_angle, angle_step, params.mapping_beam_stride);
-      consecutive.prior_sigma_m = std::sqrt(var_xy);
-      consecutive.prior_sigma_rad = std::sqrt(var_yaw);
-      const ScanMatch match = MatchScan(walls, points, ComposePoses(before, odometry), consecutive);
-      if (match.accepted) {
-        graph.AddEdge({k - 1, k, RelativePose(before, match.pose),
-                       lc.match_information_scale * InPoseFrame(match.information, match.pose.yaw_rad), lc.huber});
-        ++out.scan_edges;
-      }
-    }
-    chain.push_back(ComposePoses(chain.back(), step));
     if (k % lc.every_scans != 0) continue;
+    const std::vector<Point2d> points =
+        RobotFramePoints(s.scan, params.laser, params.matching.beam_stride, params.matching.max_range_m);
     // Loop closures around the current estimate.
     const Pose2d here = at(graph.poses(), k);
     std::vector<std::pair<double, int>> near;
@@ -389,7 +368,8 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
       const Pose2d anchor = at(graph.poses(), i);
       WallMap neighbourhood = walls_around(anchor.position_m);
       for (int q = std::max(0, i - lc.submap_scans); q <= std::min(k - 1, i + lc.submap_scans); ++q) {
-        const Pose2d pose = ComposePoses(anchor, RelativePose(at(chain, i), at(chain, q)));
+        // The neighbourhood as the online estimates drew it, placed at the graph's anchor.
+        const Pose2d pose = ComposePoses(anchor, RelativePose(at(scans, i).online, at(scans, q).online));
         AddScanToWallMap(neighbourhood, at(scans, q).scan.ranges_m, pose, first_angle, angle_step, params.mapping_beam_stride);
       }
       const ScanMatch closure = MatchScan(neighbourhood, points, here, closing);
@@ -738,7 +718,6 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       m.max_correction_rad += params.gate_growth_rad_per_m * unmatched_m;
       const ScanMatch match = MatchScan(walls, points, estimate, m);
       if (match.accepted) {
-        since_scan.matched = true;
         since_scan.sources = match.sources;
         correction_sum_m += (match.pose.position_m - estimate.position_m).norm();
         estimate = match.pose;
@@ -931,7 +910,6 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     const GraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
     result.loop_closures = refined.closures;
     result.loop_closures_dropped = refined.closures_dropped;
-    result.scan_to_scan_edges = refined.scan_edges;
     // Every scan mapped once more, at its optimised pose.
     LogOddsGrid remapped(truth, params);
     pose_error_sum = 0;

@@ -63,7 +63,9 @@ struct LoopClosureParams {
   double online_information_scale = 0.03;
   /// An edge from the previous scan instead, with the match's whole information, chains the
   /// matches: around the ring of the unit tests the graph then lost up to 26 % of the walls that
-  /// the online map had right (at a scale of 0.1), and up to 45 % with scan-to-scan edges too.
+  /// the online map had right (at a scale of 0.1), and up to 45 % with scan-to-scan matches as
+  /// extra edges (measured and dropped: on 3F seed 6 and 6F seed 3, at a scale of 0.1 with 3
+  /// sources, they lowered the walls right from 0.70 to 0.66 and from 0.19 to 0.11).
   /// Fewer sources than 8 lost up to 48 % there (1), 7 % (2), 0.8 % (5).
   int min_source_points = 10;
   int max_sources_per_scan = 8;      ///< The sources with most end points.
@@ -75,10 +77,6 @@ struct LoopClosureParams {
   /// with the gap; a cheaper solve (key frames, a supernodal factorisation) would allow both.
   int solve_every_scans = 25;
   double solve_gap_fraction = 0.1;
-  /// Also match each scan to the one before, an edge independent of the online map (slower). At
-  /// an online scale of 0.1 with 3 sources it lowered 3F seed 6 from 0.70 to 0.66 of walls right
-  /// and 6F seed 3 from 0.19 to 0.11.
-  bool scan_to_scan = false;
   double search_radius_m = 2.5;      ///< Loop closure candidates: within this of the scan (graph estimates)...
   double min_travel_m = 10.0;        ///< ...mapped at least this much driving earlier.
   int every_scans = 5;               ///< Every n-th scan looks for closures.
@@ -186,7 +184,6 @@ struct DiscoveryResult {
   MapAgreement online_agreement;        ///< Its agreement with the truth.
   int loop_closures = 0;                ///< Closure edges in the pose graph.
   int loop_closures_dropped = 0;        ///< Found, but dropped as false after the first solve.
-  int scan_to_scan_edges = 0;           ///< Consecutive scans joined by a match (the others by odometry only).
   double pose_graph_shift_mean_m = 0;   ///< How far the graph moved the scans' poses, on average.
   double online_pose_error_mean_m = 0;  ///< Of the online estimates (= pose_error_mean_m without the graph).
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.
