@@ -131,6 +131,11 @@ void DiscoverFloor(RunWriter& writer, Metrics& metrics, const Floor& floor, Rng 
   metrics.Set(prefix + ".online_free_cell_accuracy", result.online_agreement.free_cell_accuracy);
   metrics.Set(prefix + ".online_wall_cell_accuracy", result.online_agreement.wall_cell_accuracy);
   metrics.Set(prefix + ".online_pose_error_mean_m", result.online_pose_error_mean_m);
+  metrics.Set(prefix + ".aligned_free_cell_accuracy", result.aligned_agreement.free_cell_accuracy);
+  metrics.Set(prefix + ".aligned_wall_cell_accuracy", result.aligned_agreement.wall_cell_accuracy);
+  metrics.Set(prefix + ".aligned_pose_error_mean_m", result.aligned_pose_error_mean_m);
+  metrics.Set(prefix + ".alignment_rotation_deg", result.alignment.rotation_rad * 180.0 / M_PI);
+  metrics.Set(prefix + ".alignment_shift_m", result.alignment.translation_m.norm());
   metrics.Set(prefix + ".complete", result.complete ? 1.0 : 0.0);
   const double seconds = watch.Seconds();
   metrics.Set("compute." + name + ".discovery_s", seconds);

@@ -67,11 +67,15 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
       const OccupancyGrid discovered = ReadRosMap(dir / (name + "_discovered.yaml"));
       const auto free_right = run.metrics.Get("discovery." + name + ".free_cell_accuracy");
       const auto walls_right = run.metrics.Get("discovery." + name + ".wall_cell_accuracy");
+      // The walls after the path's rigid alignment to the truth too, where the run has them (the
+      // panel's label names the laser map, so the title can drop it for room).
+      const auto aligned = run.metrics.Get("discovery." + name + ".aligned_wall_cell_accuracy");
       std::ostringstream title;
-      title << name << " laser map";
+      title << name << (aligned ? "" : " laser map");
       if (free_right && walls_right) {
         title << std::fixed << std::setprecision(1) << ": free " << 100 * *free_right << " %, walls "
-              << 100 * *walls_right << " % right";
+              << 100 * *walls_right << (aligned ? " %" : " % right");
+        if (aligned) title << " (aligned " << 100 * *aligned << " %)";
       }
       raw.push_back({name + " laser map", "map-discovered-" + name, MapOnly(title.str(), discovered), std::nullopt});
       discovered_any = true;

@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdint>
 
 #include <filesystem>
@@ -84,6 +85,9 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   // The pose graph against the map built online (before it).
   state.counters["online_wall_cell_accuracy"] = result.online_agreement.wall_cell_accuracy;
   state.counters["online_pose_error_mean_m"] = result.online_pose_error_mean_m;
+  state.counters["aligned_wall_cell_accuracy"] = result.aligned_agreement.wall_cell_accuracy;
+  state.counters["aligned_pose_error_mean_m"] = result.aligned_pose_error_mean_m;
+  state.counters["alignment_rotation_deg"] = result.alignment.rotation_rad * 180.0 / M_PI;
   state.counters["loop_closures"] = result.loop_closures;
   state.counters["loop_closures_dropped"] = result.loop_closures_dropped;
 }

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -598,6 +599,11 @@ floors:
   EXPECT_GT(agreement.free_cell_accuracy, 0.9);
   EXPECT_GT(agreement.wall_cell_accuracy, 0.8);
   EXPECT_EQ(run.metrics.Get("discovery.C.complete"), 1.0);
+  // Beside the raw scores, those after the path's rigid alignment to the truth.
+  ASSERT_TRUE(run.metrics.Get("discovery.C.aligned_wall_cell_accuracy"));
+  EXPECT_GT(*run.metrics.Get("discovery.C.aligned_wall_cell_accuracy"), 0.8);
+  EXPECT_LE(*run.metrics.Get("discovery.C.aligned_pose_error_mean_m"), *run.metrics.Get("discovery.C.pose_error_mean_m"));
+  EXPECT_LT(std::abs(*run.metrics.Get("discovery.C.alignment_rotation_deg")), 1.0);
   EXPECT_GT(*run.metrics.Get("discovery.C.path_m"), 20.0);
   EXPECT_GT(*run.metrics.Get("discovery.C.time_min") * 60 * 0.5, *run.metrics.Get("discovery.C.path_m") * 0.9);
   EXPECT_TRUE(fs::exists(dir / "run" / "figures" / "map-discovered-C.png"));

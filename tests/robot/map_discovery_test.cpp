@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "auf/core/error.hpp"
 #include "auf/robot/map_discovery/discovery.hpp"
@@ -51,6 +52,16 @@ OccupancyGrid Dumbbell() {
   return Walled(520, 200, [](const Point2d& p) {
     const bool room = (p.x() > 0 && p.x() < 4) || (p.x() > 20 && p.x() < 24);
     return p.x() > 0 && p.x() < 24 && ((room && p.y() > 0 && p.y() < 8) || (p.y() > 3 && p.y() < 5));
+  });
+}
+
+// A 2 m corridor along x with four 1.5 m side corridors, 9 m long, off it: each side corridor
+// is new space the laser saw only at a grazing angle from the main one.
+OccupancyGrid Comb() {
+  return Walled(480, 240, [](const Point2d& p) {
+    bool tooth = false;
+    for (double x0 : {2.0, 7.0, 12.0, 17.0}) tooth = tooth || (p.x() > x0 && p.x() < x0 + 1.5 && p.y() > 0 && p.y() < 9);
+    return tooth || (p.x() > 0 && p.x() < 21 && p.y() > 0 && p.y() < 2);
   });
 }
 
@@ -118,6 +129,23 @@ TEST(Odometry, IsExactWithoutNoiseAndDriftsWithIt) {
   const double error = (odometry.position_m - truth.position_m).norm();
   EXPECT_GT(error, 0.05);
   EXPECT_LT(error, 3.0);
+}
+
+TEST(Odometry, ReversingIsAsPreciseAsDrivingForward) {
+  // 5 m backwards in 5 cm steps: the noise of a short drive, not of two half turns per step
+  // (which would scatter the heading by 0.3 rad a step).
+  Rng rng(6);
+  for (const double step_m : {0.05, -0.05}) {
+    Pose2d truth{Point2d(10, 0), 0.2}, odometry = truth;
+    for (int k = 0; k < 100; ++k) {
+      const Pose2d next{truth.position_m + step_m * Point2d(std::cos(0.2), std::sin(0.2)), 0.2};
+      odometry = SampleOdometry(truth, next, odometry, OdometryParams{}, rng);
+      truth = next;
+    }
+    EXPECT_NEAR(truth.position_m.x(), 10 + 100 * step_m * std::cos(0.2), 1e-9);
+    EXPECT_LT((odometry.position_m - truth.position_m).norm(), 0.3) << step_m;
+    EXPECT_LT(std::abs(WrapAngle(odometry.yaw_rad - truth.yaw_rad)), 0.1) << step_m;
+  }
 }
 
 // End points of a scan in the robot frame, every third beam.
@@ -334,6 +362,58 @@ TEST(MapDiscovery, ThePoseGraphKeepsAGoodOnlineMapAsGoodAsItWas) {
   EXPECT_EQ(without.pose_graph_shift_mean_m, 0);
 }
 
+TEST(MapDiscovery, ARejectedMatchDrawsNoWallsForTheNextScansToMatch) {
+  // A noisy heading (odometry noise 6 and 2 times the P3-DX model's) into a side corridor of the
+  // comb: on seed 1 the match of one scan is rejected, off by more than the gate allows. Had its
+  // walls been mapped, the next scans would match those walls at the wrong heading, and the map
+  // would grow from them (measured: walls right 0.52, pose error 0.34 m).
+  const OccupancyGrid truth = Comb();
+  const Pose2d start{Point2d(1, 1), 0.0};
+  DiscoveryParams params;
+  params.odometry.rotation_from_translation = 0.03;
+  params.odometry.rotation_from_rotation = 0.02;
+  Rng rng(1);
+  const DiscoveryResult r = DiscoverMap(truth, start, params, rng);
+  EXPECT_TRUE(r.complete);
+  EXPECT_LT(r.matches_accepted, r.scans_mapped - 1);  // some match was rejected
+  EXPECT_GT(r.online_agreement.wall_cell_accuracy, 0.95);
+  EXPECT_LT(r.online_pose_error_mean_m, 0.03);
+  params.unmatched_walls_after_m = 0;  // every scan's walls mapped
+  Rng again(1);
+  const DiscoveryResult every = DiscoverMap(truth, start, params, again);
+  EXPECT_LT(every.online_agreement.wall_cell_accuracy, 0.8);
+  EXPECT_GT(every.online_pose_error_mean_m, 0.1);
+}
+
+TEST(MapDiscovery, AlignsAMapPlacedOffAsAWholeBeforeScoringItAgain) {
+  // A perfect map turned by 0.5 degrees and shifted: 0.15 m off at its far corner, so the raw
+  // score finds few walls; the alignment of the paths recovers the motion and the walls.
+  const OccupancyGrid truth = Ring();
+  const RigidAlignment off{0.5 * M_PI / 180, Point2d(0.2, -0.1)};
+  std::vector<TimedPose> true_path, estimated_path;
+  for (int k = 0; k < 40; ++k) {
+    const Pose2d p{Point2d(1 + 0.35 * k, k % 2 == 0 ? 1.0 : 11.0), 0.0};
+    true_path.push_back({0.1 * k, p});
+    estimated_path.push_back({0.1 * k, Pose2d{off.Apply(p.position_m), 0.0}});
+  }
+  const RigidAlignment back = AlignTrajectory(estimated_path, true_path);
+  EXPECT_NEAR(back.rotation_rad, -off.rotation_rad, 1e-9);
+  for (std::size_t k = 0; k < true_path.size(); ++k) {
+    EXPECT_NEAR((back.Apply(estimated_path[k].pose.position_m) - true_path[k].pose.position_m).norm(), 0.0, 1e-9);
+  }
+  const OccupancyGrid placed_off = TransformMap(truth, off);
+  EXPECT_LT(CompareMaps(placed_off, truth).wall_cell_accuracy, 0.6);
+  const MapAgreement aligned = CompareMaps(TransformMap(placed_off, back), truth);
+  EXPECT_GT(aligned.wall_cell_accuracy, 0.99);
+  EXPECT_GT(aligned.free_cell_accuracy, 0.99);
+  EXPECT_THROW(AlignTrajectory(estimated_path, {}), InputError);
+  // A run scores its own map both ways.
+  Rng rng(2);
+  const DiscoveryResult r = DiscoverMap(truth, Pose2d{Point2d(1, 6), M_PI / 2}, DiscoveryParams{}, rng);
+  EXPECT_LE(r.aligned_pose_error_mean_m, r.pose_error_mean_m + 1e-12);
+  EXPECT_GT(r.aligned_agreement.wall_cell_accuracy, 0.9);
+}
+
 TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   const OccupancyGrid truth = Hall();
   Rng rng(11);
@@ -387,6 +467,14 @@ TEST(MapDiscovery, RejectsAStartInAWallAndBadParams) {
   DiscoveryParams bad_solver;
   bad_solver.loop_closure.optimizer.initial_damping = 0;
   EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_solver, rng), ConfigError);
+  for (double bad_m : {-1.0, std::nan("")}) {
+    DiscoveryParams bad_walls;
+    bad_walls.unmatched_walls_after_m = bad_m;
+    EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_walls, rng), ConfigError);
+    DiscoveryParams bad_backoff;
+    bad_backoff.backoff_m = bad_m;
+    EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_backoff, rng), ConfigError);
+  }
 }
 
 }  // namespace

@@ -67,6 +67,7 @@ void DiscoveryParams::Validate() const {
   require(max_consecutive_failures >= 1, "max_consecutive_failures", max_consecutive_failures, "must be >= 1");
   require(abandon_frontier_after_failures >= 1, "abandon_frontier_after_failures", abandon_frontier_after_failures,
           "must be >= 1");
+  require(std::isfinite(backoff_m) && backoff_m >= 0, "backoff_m", backoff_m, "must be finite and >= 0");
   require(max_time_s > 0, "max_time_s", max_time_s, "must be > 0");
   require(icp_max_correspondence_m > 0, "icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0");
   require(icp_iterations >= 1, "icp_iterations", icp_iterations, "must be >= 1");
@@ -78,6 +79,55 @@ void DiscoveryParams::Validate() const {
   require(calibration_prior_m > 0, "calibration_prior_m", calibration_prior_m, "must be > 0");
   require(gate_growth_m_per_m >= 0 && gate_growth_rad_per_m >= 0, "gate_growth_m_per_m", gate_growth_m_per_m,
           "gate growth must be >= 0");
+  require(std::isfinite(unmatched_walls_after_m) && unmatched_walls_after_m >= 0, "unmatched_walls_after_m",
+          unmatched_walls_after_m, "must be finite and >= 0");
+}
+
+Point2d RigidAlignment::Apply(const Point2d& p) const {
+  const double c = std::cos(rotation_rad), s = std::sin(rotation_rad);
+  return Point2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + translation_m;
+}
+
+RigidAlignment AlignTrajectory(const std::vector<TimedPose>& estimated, const std::vector<TimedPose>& truth) {
+  if (estimated.size() != truth.size() || estimated.size() < 2) {
+    throw InputError("<trajectory alignment>", 0, "poses",
+                     std::to_string(estimated.size()) + " estimated and " + std::to_string(truth.size()) +
+                         " true: must be equal in number and at least 2");
+  }
+  // The 2-D case of Umeyama's least squares in closed form: the rotation that turns the centred
+  // estimated positions best onto the centred true ones, then the centroids' offset. (Eigen's
+  // umeyama() trips GCC 12's -Wstringop-overread and -Wuse-after-free false positives.)
+  Point2d mean_from = Point2d::Zero(), mean_to = Point2d::Zero();
+  for (std::size_t k = 0; k < estimated.size(); ++k) {
+    mean_from += estimated[k].pose.position_m;
+    mean_to += truth[k].pose.position_m;
+  }
+  mean_from /= static_cast<double>(estimated.size());
+  mean_to /= static_cast<double>(truth.size());
+  double dot = 0, cross = 0;
+  for (std::size_t k = 0; k < estimated.size(); ++k) {
+    const Point2d a = estimated[k].pose.position_m - mean_from, b = truth[k].pose.position_m - mean_to;
+    dot += a.dot(b);
+    cross += a.x() * b.y() - a.y() * b.x();
+  }
+  RigidAlignment out;
+  out.rotation_rad = std::atan2(cross, dot);
+  out.translation_m = mean_to - RigidAlignment{out.rotation_rad, Point2d::Zero()}.Apply(mean_from);
+  return out;
+}
+
+OccupancyGrid TransformMap(const OccupancyGrid& map, const RigidAlignment& alignment) {
+  OccupancyGrid out(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kUnknown);
+  // Each cell of the result takes the cell that the inverse motion brings its centre to.
+  RigidAlignment inverse;
+  inverse.rotation_rad = -alignment.rotation_rad;
+  inverse.translation_m = -RigidAlignment{-alignment.rotation_rad, Point2d::Zero()}.Apply(alignment.translation_m);
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) {
+      if (const auto from = map.CellAt(inverse.Apply(map.CellCenter({c, r})))) out.at({c, r}) = map.at(*from);
+    }
+  }
+  return out;
 }
 
 MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth) {
@@ -708,6 +758,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
 
   auto map_scan = [&]() {
     const LaserScan scan = SimulateLaserScan(truth, true_pose, params.laser, laser_rng);
+    bool matched = params.matcher != ScanMatcher::kWallSegments || result.scans_mapped == 0;
     if (params.matcher == ScanMatcher::kWallSegments && result.scans_mapped > 0) {
       // The matched end points in the robot frame.
       ScanMatchParams m = params.matching;
@@ -718,6 +769,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       m.max_correction_rad += params.gate_growth_rad_per_m * unmatched_m;
       const ScanMatch match = MatchScan(walls, points, estimate, m);
       if (match.accepted) {
+        matched = true;
         since_scan.sources = match.sources;
         correction_sum_m += (match.pose.position_m - estimate.position_m).norm();
         estimate = match.pose;
@@ -789,8 +841,12 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       mapped.push_back(std::move(since_scan));
       since_scan = MappedScan{};
     }
-    AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
-                     params.mapping_beam_stride, 0.1, result.scans_mapped);
+    // A scan whose match was rejected draws no walls to match against (DiscoveryParams::
+    // unmatched_walls_after_m), until the robot has driven that far without a match.
+    if (matched || unmatched_m >= params.unmatched_walls_after_m) {
+      AddScanToWallMap(walls, scan.ranges_m, estimate, -params.laser.fov_rad / 2, params.laser.AngleStepRad(),
+                       params.mapping_beam_stride, 0.1, result.scans_mapped);
+    }
     ++result.scans_mapped;
     mark_visited(estimate.position_m);
     result.true_path.push_back({t, true_pose});
@@ -802,22 +858,18 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     last_scan_odometry = odometry;
   };
 
-  // One control step toward `goal` (map frame, estimated): turn in place when far off heading.
-  auto step_towards = [&](const Point2d& goal) -> bool {
-    const Point2d to = goal - estimate.position_m;
-    const double heading_error = WrapAngle(std::atan2(to.y(), to.x()) - estimate.yaw_rad);
+  // One control step at speed v (negative: reversing) and turn rate omega.
+  auto drive = [&](double v, double omega) -> bool {
     const double dt = params.control_period_s;
-    double v = 0, omega = std::clamp(2.0 * heading_error, -params.turn_rate_radps, params.turn_rate_radps);
-    if (std::abs(heading_error) < 0.35) v = std::min(params.speed_mps, to.norm() / dt);
     Pose2d next = true_pose;
     next.yaw_rad = WrapAngle(true_pose.yaw_rad + omega * dt);
     next.position_m += v * dt * Point2d(std::cos(true_pose.yaw_rad + omega * dt / 2), std::sin(true_pose.yaw_rad + omega * dt / 2));
     // Bumper: a move into contact stops; turning in place, and moving out of a contact, are allowed.
     const double bumper_m = params.robot_radius_m * 0.8;
     const int contacts = Contacts(truth, next.position_m, bumper_m);
-    if (contacts > 0 && v > 0 && contacts >= Contacts(truth, true_pose.position_m, bumper_m)) {
-      // The obstacle is just ahead of the bumper, in the robot's own estimate.
-      mark_bump(estimate.position_m + (params.robot_radius_m + 0.5 * params.planning_cell_m) *
+    if (contacts > 0 && v != 0 && contacts >= Contacts(truth, true_pose.position_m, bumper_m)) {
+      // The obstacle is just ahead of the bumper (behind it, reversing), in the robot's own estimate.
+      mark_bump(estimate.position_m + std::copysign(params.robot_radius_m + 0.5 * params.planning_cell_m, v) *
                                           Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad)));
       return false;
     }
@@ -850,6 +902,14 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       map_scan();
     }
     return true;
+  };
+  // One control step toward `goal` (map frame, estimated): turn in place when far off heading.
+  auto step_towards = [&](const Point2d& goal) -> bool {
+    const Point2d to = goal - estimate.position_m;
+    const double heading_error = WrapAngle(std::atan2(to.y(), to.x()) - estimate.yaw_rad);
+    const double omega = std::clamp(2.0 * heading_error, -params.turn_rate_radps, params.turn_rate_radps);
+    const double v = std::abs(heading_error) < 0.35 ? std::min(params.speed_mps, to.norm() / params.control_period_s) : 0.0;
+    return drive(v, omega);
   };
 
   map_scan();
@@ -892,11 +952,15 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     if (!blocked) {
       failures = 0;
     } else {
-      // Turn away a little and replan; the map fills in meanwhile. After a few failures in a row
-      // the frontier the path led to is given up (marked as visited); many end the exploration
-      // (the robot cannot get anywhere).
+      // Back off, turn away a little and replan; the map fills in meanwhile. After a few failures
+      // in a row the frontier the path led to is given up (marked as visited); many end the
+      // exploration (the robot cannot get anywhere).
       if (++failures > params.max_consecutive_failures) break;
       if (failures >= params.abandon_frontier_after_failures) mark_visited(path.back());
+      const double reversed_at = odometry_travel_m;
+      for (int k = 0; k < 100 && odometry_travel_m - reversed_at < params.backoff_m; ++k) {
+        if (!drive(-0.5 * params.speed_mps, 0.0)) break;
+      }
       const Point2d back = estimate.position_m - 0.3 * Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad));
       for (int k = 0; k < 10; ++k) step_towards(back);
     }
@@ -928,6 +992,18 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     result.agreement = CompareMaps(result.map, truth);
   }
   result.pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
+  if (result.true_path.size() >= 2) {
+    result.alignment = AlignTrajectory(result.estimated_path, result.true_path);
+    double aligned_sum = 0;
+    for (std::size_t k = 0; k < result.true_path.size(); ++k) {
+      aligned_sum += (result.alignment.Apply(result.estimated_path[k].pose.position_m) -
+                      result.true_path[k].pose.position_m).norm();
+    }
+    result.aligned_pose_error_mean_m = aligned_sum / static_cast<double>(result.true_path.size());
+    result.aligned_agreement = CompareMaps(TransformMap(result.map, result.alignment), truth);
+  } else {
+    result.aligned_agreement = result.agreement;
+  }
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
   result.odometry_scale = odometry_scale;
   result.match_correction_mean_m = result.matches_accepted ? correction_sum_m / result.matches_accepted : 0.0;

@@ -92,8 +92,14 @@ LaserScan SimulateLaserScan(const OccupancyGrid& truth, const Pose2d& pose, cons
 Pose2d SampleOdometry(const Pose2d& before, const Pose2d& after, const Pose2d& odometry_before,
                       const OdometryParams& params, Rng& rng) {
   const Point2d delta = after.position_m - before.position_m;
-  const double translation = delta.norm();
-  const double rotation1 = translation < 1e-9 ? 0.0 : WrapAngle(std::atan2(delta.y(), delta.x()) - before.yaw_rad);
+  double translation = delta.norm();
+  double rotation1 = translation < 1e-9 ? 0.0 : WrapAngle(std::atan2(delta.y(), delta.x()) - before.yaw_rad);
+  // Reversing: a negative translation along the heading, not a half turn, a drive and a half
+  // turn back (whose rotation noise would be that of two half turns).
+  if (std::abs(rotation1) > M_PI / 2) {
+    rotation1 = WrapAngle(rotation1 + M_PI);
+    translation = -translation;
+  }
   const double rotation2 = WrapAngle(after.yaw_rad - before.yaw_rad - rotation1);
   auto noisy = [&rng](double value, double variance) { return value - rng.Normal(0.0, std::sqrt(variance)); };
   const double a1 = params.rotation_from_rotation, a2 = params.rotation_from_translation;

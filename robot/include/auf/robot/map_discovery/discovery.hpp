@@ -45,9 +45,10 @@ enum class ScanMatcher {
 ///
 /// Online scan-to-map matching pulls a robot that returns to a part of the map drawn while it was
 /// off into that part's frame, and nothing undoes it later; the graph weighs each such return
-/// against the odometry and every other closure. Default floors, exploration seeds 1-6: walls
-/// right 0.70 -> 0.76 (3F; free cells 96.6 -> 96.9 %) and 0.64 -> 0.61 (6F; 97.1 -> 97.0 %), see
-/// the README.
+/// against the odometry and every other closure. Default floors, exploration seeds 1-6, online
+/// -> graph: walls right 0.82 -> 0.86 (3F; free cells 97.0 -> 97.3 %) and 0.71 -> 0.76 (6F;
+/// 97.3 -> 97.4 %); before DiscoveryParams::unmatched_walls_after_m and backoff_m, 0.70 -> 0.76
+/// and 0.64 -> 0.61. See the README.
 struct LoopClosureParams {
   bool enabled = true;
   /// Scan-match Hessians (end points at ScanMatchParams::point_sigma_m) are scaled by this: the
@@ -124,6 +125,10 @@ struct DiscoveryParams {
   double max_time_s = 4 * 3600.0;       ///< Exploration gives up after this long.
   int max_consecutive_failures = 20;    ///< Blocked paths in a row (bumper or no progress) that end it.
   int abandon_frontier_after_failures = 3;  ///< Blocked paths in a row after which their frontier is given up.
+  /// After a blocked path the robot reverses this far (by its odometry, at half speed) before it
+  /// turns away and replans. Turning in place alone left it wedged: in the 3F demo, against a
+  /// door post it met 0.13 m off its estimate, path after path until the exploration ended.
+  double backoff_m = 0.3;
   ScanMatcher matcher = ScanMatcher::kWallSegments;
   ScanMatchParams matching;             ///< For kWallSegments.
   LoopClosureParams loop_closure;       ///< For kWallSegments.
@@ -131,6 +136,16 @@ struct DiscoveryParams {
   /// the last accepted match, as the odometry drifts; without it one rejection leads to the next.
   double gate_growth_m_per_m = 0.05;
   double gate_growth_rad_per_m = 0.02;
+  /// A scan whose match was rejected (its pose the odometry's guess, off by more than the gate
+  /// allows) adds no walls to the wall map that later scans match against, until the odometry
+  /// has driven this far since the last accepted match (new space, where nothing can match and
+  /// the map must grow from the odometry). Entering a corridor the laser had seen only at a
+  /// grazing angle, the first scans draw its walls: on 6F seed 3 one rejected scan 2.2 degrees
+  /// off drew them, the next scans matched them, and the map stayed 2.4 degrees rotated from
+  /// then on (walls right 0.35 online). Default floors, seeds 1-6, online map (0 -> 3 m, before
+  /// backoff_m): walls right 3F 0.70 -> 0.82 and 6F 0.64 -> 0.86; free cells 96.6 -> 97.1 % and
+  /// 97.1 -> 97.8 %. 1 m gave 0.82 / 0.83, 6 m the same runs as 3 m but one.
+  double unmatched_walls_after_m = 3.0;
   /// Odometry calibration: the robot learns how long its odometry reads (the P3-DX model's 1 %
   /// scale error is the drift a bare corridor cannot correct, as its walls pin the position
   /// across it but not along it). A sample is a straight stretch (chord >= 98 % of the odometry's
@@ -169,6 +184,21 @@ struct MapAgreement {
 };
 MapAgreement CompareMaps(const OccupancyGrid& discovered, const OccupancyGrid& truth);
 
+/// The rigid motion (no scale) that best maps estimated positions onto the true ones, in the
+/// least-squares sense (Umeyama 1991), as trajectory benchmarks align before they score: it
+/// tells a consistent map placed off as a whole (a heading drift before the robot first came
+/// back, which nothing absolute corrects) from a smeared one.
+struct RigidAlignment {
+  double rotation_rad = 0;
+  Point2d translation_m = Point2d::Zero();
+  Point2d Apply(const Point2d& p) const;
+};
+/// \throws InputError when the paths differ in length or have fewer than two poses.
+RigidAlignment AlignTrajectory(const std::vector<TimedPose>& estimated, const std::vector<TimedPose>& truth);
+/// `map` moved by `alignment`, on its own grid (each cell takes the cell it came from, nearest;
+/// cells that came from outside are unknown).
+OccupancyGrid TransformMap(const OccupancyGrid& map, const RigidAlignment& alignment);
+
 struct DiscoveryResult {
   OccupancyGrid map;                    ///< Trinary, the truth's geometry.
   std::vector<TimedPose> true_path;     ///< At every mapped scan.
@@ -187,6 +217,11 @@ struct DiscoveryResult {
   double pose_graph_shift_mean_m = 0;   ///< How far the graph moved the scans' poses, on average.
   double online_pose_error_mean_m = 0;  ///< Of the online estimates (= pose_error_mean_m without the graph).
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.
+  /// The final path and map after the rigid alignment of the estimated path to the true one:
+  /// the consistency of the map apart from its placement (beside the raw scores, not instead).
+  RigidAlignment alignment;
+  double aligned_pose_error_mean_m = 0;
+  MapAgreement aligned_agreement;
   double pose_error_max_m = 0;
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
   double odometry_scale = 1;            ///< Learned odometry translation scale (DiscoveryParams::calibrate_odometry).
