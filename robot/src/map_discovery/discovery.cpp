@@ -5,6 +5,7 @@
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -83,9 +84,10 @@ void DiscoveryParams::Validate() const {
           unmatched_walls_after_m, "must be finite and >= 0");
 }
 
-Point2d RigidAlignment::Apply(const Point2d& p) const {
-  const double c = std::cos(rotation_rad), s = std::sin(rotation_rad);
-  return Point2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + translation_m;
+Point2d RigidAlignment::Apply(const Point2d& p) const { return Eigen::Rotation2Dd(rotation_rad) * p + translation_m; }
+
+RigidAlignment RigidAlignment::Inverse() const {
+  return {-rotation_rad, -(Eigen::Rotation2Dd(-rotation_rad) * translation_m)};
 }
 
 RigidAlignment AlignTrajectory(const std::vector<TimedPose>& estimated, const std::vector<TimedPose>& truth) {
@@ -112,16 +114,14 @@ RigidAlignment AlignTrajectory(const std::vector<TimedPose>& estimated, const st
   }
   RigidAlignment out;
   out.rotation_rad = std::atan2(cross, dot);
-  out.translation_m = mean_to - RigidAlignment{out.rotation_rad, Point2d::Zero()}.Apply(mean_from);
+  out.translation_m = mean_to - Eigen::Rotation2Dd(out.rotation_rad) * mean_from;
   return out;
 }
 
 OccupancyGrid TransformMap(const OccupancyGrid& map, const RigidAlignment& alignment) {
   OccupancyGrid out(map.width_cells(), map.height_cells(), map.resolution_m(), map.origin(), OccupancyGrid::kUnknown);
   // Each cell of the result takes the cell that the inverse motion brings its centre to.
-  RigidAlignment inverse;
-  inverse.rotation_rad = -alignment.rotation_rad;
-  inverse.translation_m = -RigidAlignment{-alignment.rotation_rad, Point2d::Zero()}.Apply(alignment.translation_m);
+  const RigidAlignment inverse = alignment.Inverse();
   for (int r = 0; r < map.height_cells(); ++r) {
     for (int c = 0; c < map.width_cells(); ++c) {
       if (const auto from = map.CellAt(inverse.Apply(map.CellCenter({c, r})))) out.at({c, r}) = map.at(*from);
@@ -957,9 +957,12 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
       // exploration (the robot cannot get anywhere).
       if (++failures > params.max_consecutive_failures) break;
       if (failures >= params.abandon_frontier_after_failures) mark_visited(path.back());
+      // By the odometry's reading of the distance; at most twice the steps it needs, as a guard.
       const double reversed_at = odometry_travel_m;
-      for (int k = 0; k < 100 && odometry_travel_m - reversed_at < params.backoff_m; ++k) {
-        if (!drive(-0.5 * params.speed_mps, 0.0)) break;
+      const double reverse_mps = 0.5 * params.speed_mps;
+      const int max_steps = 2 * static_cast<int>(std::ceil(params.backoff_m / (reverse_mps * params.control_period_s)));
+      for (int k = 0; k < max_steps && odometry_travel_m - reversed_at < params.backoff_m; ++k) {
+        if (!drive(-reverse_mps, 0.0)) break;
       }
       const Point2d back = estimate.position_m - 0.3 * Point2d(std::cos(estimate.yaw_rad), std::sin(estimate.yaw_rad));
       for (int k = 0; k < 10; ++k) step_towards(back);

@@ -192,6 +192,7 @@ struct RigidAlignment {
   double rotation_rad = 0;
   Point2d translation_m = Point2d::Zero();
   Point2d Apply(const Point2d& p) const;
+  RigidAlignment Inverse() const;
 };
 /// \throws InputError when the paths differ in length or have fewer than two poses.
 RigidAlignment AlignTrajectory(const std::vector<TimedPose>& estimated, const std::vector<TimedPose>& truth);
