@@ -8,6 +8,7 @@ add_library(auf_robot
   src/map_discovery/laser.cpp
   src/map_discovery/pose_graph.cpp
   src/map_discovery/scan_matcher.cpp
+  src/map_discovery/wall_lines.cpp
   src/motion/motion.cpp
   src/motion/survey_execution.cpp
   src/motion/test_walk.cpp

@@ -136,6 +136,8 @@ void DiscoverFloor(RunWriter& writer, Metrics& metrics, const Floor& floor, Rng 
   metrics.Set(prefix + ".aligned_pose_error_mean_m", result.aligned_pose_error_mean_m);
   metrics.Set(prefix + ".alignment_rotation_deg", result.alignment.rotation_rad * 180.0 / M_PI);
   metrics.Set(prefix + ".alignment_shift_m", result.alignment.translation_m.norm());
+  metrics.Set(prefix + ".heading_axis_share", result.heading_axis_share);
+  metrics.Set(prefix + ".heading_measurements", result.heading_measurements);
   metrics.Set(prefix + ".complete", result.complete ? 1.0 : 0.0);
   const double seconds = watch.Seconds();
   metrics.Set("compute." + name + ".discovery_s", seconds);

@@ -88,6 +88,8 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   state.counters["aligned_wall_cell_accuracy"] = result.aligned_agreement.wall_cell_accuracy;
   state.counters["aligned_pose_error_mean_m"] = result.aligned_pose_error_mean_m;
   state.counters["alignment_rotation_deg"] = result.alignment.rotation_rad * 180.0 / M_PI;
+  state.counters["heading_axis_share"] = result.heading_axis_share;
+  state.counters["heading_measurements"] = result.heading_measurements;
   state.counters["loop_closures"] = result.loop_closures;
   state.counters["loop_closures_dropped"] = result.loop_closures_dropped;
 }

@@ -604,6 +604,9 @@ floors:
   EXPECT_GT(*run.metrics.Get("discovery.C.aligned_wall_cell_accuracy"), 0.8);
   EXPECT_LE(*run.metrics.Get("discovery.C.aligned_pose_error_mean_m"), *run.metrics.Get("discovery.C.pose_error_mean_m"));
   EXPECT_LT(std::abs(*run.metrics.Get("discovery.C.alignment_rotation_deg")), 1.0);
+  // The floor's walls run along two axes: its scans' walls measured their headings.
+  EXPECT_GT(*run.metrics.Get("discovery.C.heading_axis_share"), 0.5);
+  EXPECT_GT(*run.metrics.Get("discovery.C.heading_measurements"), 0.5 * *run.metrics.Get("discovery.C.scans"));
   EXPECT_GT(*run.metrics.Get("discovery.C.path_m"), 20.0);
   EXPECT_GT(*run.metrics.Get("discovery.C.time_min") * 60 * 0.5, *run.metrics.Get("discovery.C.path_m") * 0.9);
   EXPECT_TRUE(fs::exists(dir / "run" / "figures" / "map-discovered-C.png"));

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -8,6 +10,7 @@
 #include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
 #include "auf/robot/map_discovery/scan_matcher.hpp"
+#include "auf/robot/map_discovery/wall_lines.hpp"
 
 namespace auf::robot {
 namespace {
@@ -329,6 +332,206 @@ TEST(ScanMatcher, TakesALargeCorrectionOnlyWhereTheWallsPinItsDirection) {
   EXPECT_THROW(unchecked.Validate(), ConfigError);
   remap.degenerate_min_points = -1;
   EXPECT_THROW(remap.Validate(), ConfigError);
+}
+
+// A sweep of the default laser from `pose` inside the closed polygon `corners`, ray-cast
+// exactly, with 1 cm range noise.
+std::vector<float> PolygonSweep(const std::vector<Point2d>& corners, const Pose2d& pose, Rng& rng) {
+  const LaserParams laser;
+  std::vector<float> ranges(static_cast<std::size_t>(laser.beams), 0.0f);
+  for (int k = 0; k < laser.beams; ++k) {
+    const double angle = pose.yaw_rad - laser.fov_rad / 2 + k * laser.AngleStepRad();
+    const Point2d d(std::cos(angle), std::sin(angle));
+    double nearest = 1e9;
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      const Point2d a = corners[i], b = corners[(i + 1) % corners.size()];
+      const Point2d e = b - a, w = a - pose.position_m;
+      const double det = d.x() * -e.y() + e.x() * d.y();  // [d, -e] (t, u) = w
+      if (std::abs(det) < 1e-12) continue;
+      const double t = (w.x() * -e.y() + e.x() * w.y()) / det, u = (d.x() * w.y() - d.y() * w.x()) / det;
+      if (t > 0 && u >= 0 && u <= 1) nearest = std::min(nearest, t);
+    }
+    if (nearest < laser.max_range_m) ranges[static_cast<std::size_t>(k)] = static_cast<float>(nearest + rng.Normal(0, 0.01));
+  }
+  return ranges;
+}
+
+// An 8 x 5 m room turned by `turn_rad` about the origin.
+std::vector<Point2d> TurnedRoom(double turn_rad) {
+  const Eigen::Rotation2Dd r(turn_rad);
+  return {r * Point2d(-4, -2.5), r * Point2d(4, -2.5), r * Point2d(4, 2.5), r * Point2d(-4, 2.5)};
+}
+
+TEST(WallLines, FindsARoomsWallsAndTheirDirections) {
+  // From inside a room turned by 10 degrees, heading 0.3 rad: its four walls, each along the
+  // room's axes (in the laser's frame, less the heading) to a few hundredths of a degree.
+  const double turn = 10 * M_PI / 180, yaw = 0.3;
+  Rng rng(4);
+  const std::vector<float> ranges = PolygonSweep(TurnedRoom(turn), Pose2d{Point2d(0.5, -0.4), yaw}, rng);
+  const LaserParams laser;
+  const ScanWalls walls = ExtractWallLines(ranges, -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{});
+  const std::vector<WallLine>& lines = walls.lines;
+  ASSERT_GE(lines.size(), 3u);  // the wall behind the laser may lie in its 90-degree blind sector
+  double length = 0;
+  for (const WallLine& line : lines) {
+    // Within 3 sigma of its own stated precision, and that precision is a small fraction of a degree.
+    EXPECT_LT(std::abs(FoldToAxes(line.direction_rad + yaw - turn)), 3 * std::sqrt(line.variance_rad2)) << line.length_m;
+    EXPECT_GT(line.direction_rad, -M_PI / 2);
+    EXPECT_LE(line.direction_rad, M_PI / 2);
+    EXPECT_GE(line.length_m, WallLineParams{}.min_length_m);
+    EXPECT_GT(line.variance_rad2, 0);
+    EXPECT_LT(std::sqrt(line.variance_rad2), 0.003);
+    length += line.length_m;
+  }
+  EXPECT_GT(length, 15.0);  // most of the 26 m of wall
+  EXPECT_GE(walls.surface_length_m, length);
+  EXPECT_LT(walls.surface_length_m, 26.0);
+  // Beams without a return do not split a wall: every 7th beam dropped, or 12 in a row in the
+  // middle of a wall (a dark patch 0.16 m wide at 3 m), the same lines.
+  std::vector<float> dropped = ranges;
+  for (std::size_t k = 0; k < dropped.size(); k += 7) dropped[k] = 0;
+  EXPECT_EQ(ExtractWallLines(dropped, -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{}).lines.size(), lines.size());
+  // Seen from the middle of a 6 x 6 m room, the wall ahead spans beams 360-720.
+  Rng square_rng(2);
+  const std::vector<float> square =
+      PolygonSweep({Point2d(-3, -3), Point2d(3, -3), Point2d(3, 3), Point2d(-3, 3)}, Pose2d{Point2d(0, 0), 0.0}, square_rng);
+  const std::size_t square_lines = ExtractWallLines(square, -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{}).lines.size();
+  std::vector<float> patch = square, far = square;
+  for (std::size_t k = 534; k < 546; ++k) {
+    patch[k] = 0;
+    far[k] = 20.0f;
+  }
+  EXPECT_EQ(ExtractWallLines(patch, -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{}).lines.size(), square_lines);
+  // A return from beyond max_range_m ends the surface as a depth step does: two walls ahead.
+  EXPECT_EQ(ExtractWallLines(far, -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{}).lines.size(), square_lines + 1);
+  WallLineParams bad;
+  bad.min_points = 2;
+  EXPECT_THROW(ExtractWallLines(ranges, -laser.fov_rad / 2, laser.AngleStepRad(), bad), ConfigError);
+  bad = WallLineParams{};
+  bad.max_deviation_m = std::nan("");
+  EXPECT_THROW(ExtractWallLines(ranges, -laser.fov_rad / 2, laser.AngleStepRad(), bad), ConfigError);
+}
+
+TEST(WallLines, WallsAlongTheAxesMeasureTheHeading) {
+  EXPECT_NEAR(FoldToAxes(M_PI / 2 + 0.1), 0.1, 1e-12);
+  EXPECT_NEAR(FoldToAxes(-M_PI + 0.2), 0.2, 1e-12);
+  EXPECT_NEAR(FoldToAxes(-M_PI / 4), M_PI / 4, 1e-12);
+  EXPECT_NEAR(FoldToAxes(0.7), 0.7, 1e-12);
+  EXPECT_NEAR(FoldToAxes(1.0), 1.0 - M_PI / 2, 1e-12);
+  // An axis-aligned room with one corner cut off by a 45-degree wall 2.8 m long, seen at heading
+  // 0.2 rad. The axes come out at 0 from the true heading; an estimate 0.3 degrees off is
+  // measured back to the truth, from the axis walls alone (the diagonal is no axis).
+  const std::vector<Point2d> room{Point2d(-4, -2.5), Point2d(2, -2.5), Point2d(4, -0.5), Point2d(4, 2.5), Point2d(-4, 2.5)};
+  const double yaw = 0.2;
+  Rng rng(9);
+  const LaserParams laser;
+  const ScanWalls lines =
+      ExtractWallLines(PolygonSweep(room, Pose2d{Point2d(-1, 0), yaw}, rng), -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{});
+  double axes = 1;
+  const HeadingReferenceParams params;
+  ASSERT_TRUE(EstimateAxes({lines}, {yaw}, params, axes));
+  EXPECT_NEAR(axes, 0.0, 0.0015);
+  const HeadingMeasurement m = MeasureHeading(lines, yaw + 0.3 * M_PI / 180, axes, params);
+  ASSERT_TRUE(m.valid);
+  EXPECT_NEAR(m.yaw_rad, yaw, 0.0005);
+  EXPECT_GE(m.variance_rad2, params.min_sigma_rad * params.min_sigma_rad);
+  EXPECT_LT(m.axis_length_m, m.total_length_m - 2.0);  // the diagonal was seen, and not used
+  EXPECT_GT(m.axis_length_m, 10.0);
+  // Turned by 0.3 rad, the same room's axes are at 0.3 rad; without lines there are none.
+  Rng again(9);
+  const Eigen::Rotation2Dd r(0.3);
+  std::vector<Point2d> turned;
+  for (const Point2d& p : room) turned.push_back(r * p);
+  const ScanWalls turned_lines = ExtractWallLines(PolygonSweep(turned, Pose2d{r * Point2d(-1, 0), yaw}, again),
+                                                  -laser.fov_rad / 2, laser.AngleStepRad(), WallLineParams{});
+  ASSERT_TRUE(EstimateAxes({turned_lines}, {yaw}, params, axes));
+  EXPECT_NEAR(axes, 0.3, 0.0015);  // a few short walls at 1 cm noise: 0.05 degrees
+  EXPECT_FALSE(EstimateAxes({}, {}, params, axes));
+  EXPECT_FALSE(MeasureHeading(ScanWalls{}, yaw, 0.0, params).valid);
+  HeadingReferenceParams bad;
+  bad.axis_window_rad = M_PI / 4;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+  bad = HeadingReferenceParams{};
+  bad.min_axis_share = 1.5;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+}
+
+// A ring corridor 2 m wide around a 22 x 14 m block (outer 26 x 18 m).
+OccupancyGrid BigRing() {
+  return Walled(560, 400, [](const Point2d& p) {
+    const bool outer = p.x() > 0 && p.x() < 26 && p.y() > 0 && p.y() < 18;
+    const bool block = p.x() > 2 && p.x() < 24 && p.y() > 2 && p.y() < 16;
+    return outer && !block;
+  });
+}
+
+// A hexagonal hall, 10 m across its flats: two walls along y, four at +-30 degrees.
+OccupancyGrid Hexagon() {
+  return Walled(280, 260, [](const Point2d& p) {
+    const Point2d q = p - Point2d(6, 5.5);
+    for (int k = 0; k < 6; ++k) {
+      if (q.x() * std::cos(k * M_PI / 3) + q.y() * std::sin(k * M_PI / 3) > 5.0) return false;
+    }
+    return true;
+  });
+}
+
+double MeanHeadingError(const DiscoveryResult& r) {
+  double sum = 0;
+  for (std::size_t k = 0; k < r.true_path.size(); ++k) {
+    sum += std::abs(WrapAngle(r.estimated_path[k].pose.yaw_rad - r.true_path[k].pose.yaw_rad));
+  }
+  return sum / static_cast<double>(r.true_path.size());
+}
+
+TEST(MapDiscovery, WallsAlongTheBuildingsAxesHoldTheHeading) {
+  // Around the big ring with three times the P3-DX model's heading noise and turn scale error,
+  // the scans' matches leave the map turned by 0.1-0.3 degrees (walls right 0.86 on seed 4). With
+  // each scan's axis walls as a heading measurement the headings stay within a few hundredths
+  // of a degree (measured 0.013-0.019 on seeds 1-4, against 0.15-0.29 without).
+  const OccupancyGrid truth = BigRing();
+  const Pose2d start{Point2d(1, 6), M_PI / 2};
+  DiscoveryParams params;
+  params.odometry.rotation_from_rotation *= 3;
+  params.odometry.rotation_from_translation *= 3;
+  params.odometry.rotation_scale_error *= 3;
+  for (std::uint64_t seed : {1, 4}) {
+    Rng rng(seed);
+    const DiscoveryResult with = DiscoverMap(truth, start, params, rng);
+    DiscoveryParams off = params;
+    off.heading_reference.enabled = false;
+    Rng again(seed);
+    const DiscoveryResult without = DiscoverMap(truth, start, off, again);
+    EXPECT_GT(with.heading_measurements, with.scans_mapped / 2) << seed;
+    EXPECT_GT(with.heading_axis_share, 0.8) << seed;
+    EXPECT_NEAR(with.heading_axes_rad, 0.0, 0.001) << seed;
+    EXPECT_LT(MeanHeadingError(with), 0.05 * M_PI / 180) << seed;
+    EXPECT_GT(MeanHeadingError(without), 0.1 * M_PI / 180) << seed;
+    EXPECT_GT(with.agreement.wall_cell_accuracy, 0.97) << seed;
+    EXPECT_GT(with.agreement.wall_cell_accuracy, without.agreement.wall_cell_accuracy - 0.005) << seed;
+    EXPECT_EQ(without.heading_measurements, 0) << seed;
+    if (seed == 4) {
+      EXPECT_LT(without.agreement.wall_cell_accuracy, with.agreement.wall_cell_accuracy - 0.05);
+    }
+  }
+}
+
+TEST(MapDiscovery, AHallOffTwoAxesGetsNoHeadingReference) {
+  // Two of the hexagon's six walls lie along an axis: too few for the building to be taken as
+  // laid out along two, so no scan is given a heading, and the map is the one without.
+  const OccupancyGrid truth = Hexagon();
+  const Pose2d start{Point2d(6, 5.5), 0.0};
+  Rng rng(1);
+  const DiscoveryResult with = DiscoverMap(truth, start, DiscoveryParams{}, rng);
+  EXPECT_LT(with.heading_axis_share, DiscoveryParams{}.heading_reference.min_axis_share);
+  EXPECT_EQ(with.heading_measurements, 0);
+  DiscoveryParams off;
+  off.heading_reference.enabled = false;
+  Rng again(1);
+  EXPECT_EQ(DiscoverMap(truth, start, off, again).map.cells(), with.map.cells());
+  DiscoveryParams bad;
+  bad.heading_reference.lines.min_length_m = -1;
+  EXPECT_THROW(DiscoverMap(truth, start, bad, again), ConfigError);
 }
 
 TEST(MapDiscovery, ThePoseGraphKeepsAGoodOnlineMapAsGoodAsItWas) {

@@ -124,6 +124,49 @@ TEST(PoseGraph, TheRobustKernelBoundsAFalseClosure) {
   EXPECT_LT(robust, 0.4 * quadratic);
 }
 
+TEST(PoseGraph, HeadingPriorsTakeOutAHeadingDriftThatNoClosureSees) {
+  // Odometry turning 1 % too far at the corners, and no closure: the chain alone keeps the drift
+  // (4 corners, 0.063 rad by the end). Absolute heading measurements on every node, as walls
+  // along the building's axes give them, put every heading back within their noise, and the
+  // positions with them; the gauge stays where it was.
+  const std::vector<Pose2d> truth = Loop();
+  const int n = static_cast<int>(truth.size());
+  PoseGraph graph;
+  graph.AddNode(truth[0]);
+  for (int k = 1; k < n; ++k) {
+    Pose2d step = RelativePose(truth[k - 1], truth[k]);
+    step.yaw_rad *= 1.01;
+    graph.AddNode(ComposePoses(graph.poses().back(), step));
+    graph.AddEdge({k - 1, k, step, Information(0.02, 0.01), 0});
+  }
+  auto heading_error = [&](const PoseGraph& g) {
+    double worst = 0;
+    for (int k = 0; k < n; ++k) {
+      worst = std::max(worst, std::abs(WrapAngle(g.poses()[static_cast<std::size_t>(k)].yaw_rad - truth[static_cast<std::size_t>(k)].yaw_rad)));
+    }
+    return worst;
+  };
+  ASSERT_GT(heading_error(graph), 0.04);
+  const double drift_m = MaxError(graph.poses(), truth);
+  Rng rng(5);
+  for (int k = 1; k < n; ++k) {
+    graph.AddHeading({k, WrapAngle(truth[static_cast<std::size_t>(k)].yaw_rad + rng.Normal(0, 0.001)), 1 / (0.001 * 0.001), 3.0});
+  }
+  EXPECT_EQ(graph.headings().size(), static_cast<std::size_t>(n) - 1);
+  graph.Optimize();
+  EXPECT_LT(heading_error(graph), 0.004);
+  EXPECT_LT(MaxError(graph.poses(), truth), 0.3 * drift_m);
+  EXPECT_EQ(graph.poses()[0], truth[0]);
+  // A heading prior alone (no edges) is a problem too: it moves its node's heading only.
+  PoseGraph lone;
+  lone.AddNode(Pose2d{});
+  lone.AddNode(Pose2d{Point2d(1, 0), 0.2});
+  lone.AddHeading({1, 0.05, 1e4, 0});
+  lone.Optimize();
+  EXPECT_NEAR(lone.poses()[1].yaw_rad, 0.05, 1e-9);
+  EXPECT_EQ(lone.poses()[1].position_m, Point2d(1, 0));
+}
+
 TEST(PoseGraph, RejectsBadEdgesAndParams) {
   PoseGraph graph;
   graph.AddNode(Pose2d{});
@@ -133,6 +176,11 @@ TEST(PoseGraph, RejectsBadEdgesAndParams) {
   EXPECT_THROW(graph.AddEdge({0, 1, Pose2d{Point2d(std::nan(""), 0), 0}, Eigen::Matrix3d::Identity(), 0}), InputError);
   EXPECT_THROW(graph.AddEdge({0, 1, Pose2d{}, Eigen::Matrix3d::Identity(), -1}), InputError);
   EXPECT_THROW(graph.AddNode(Pose2d{Point2d(0, 0), std::nan("")}), InputError);
+  EXPECT_THROW(graph.AddHeading({2, 0.0, 1.0, 0}), InputError);
+  EXPECT_THROW(graph.AddHeading({-1, 0.0, 1.0, 0}), InputError);
+  EXPECT_THROW(graph.AddHeading({1, std::nan(""), 1.0, 0}), InputError);
+  EXPECT_THROW(graph.AddHeading({1, 0.0, -1.0, 0}), InputError);
+  EXPECT_THROW(graph.AddHeading({1, 0.0, 1.0, -1}), InputError);
   PoseGraphParams bad;
   bad.max_iterations = 0;
   EXPECT_THROW(graph.Optimize(bad), ConfigError);

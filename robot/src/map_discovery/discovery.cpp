@@ -49,6 +49,7 @@ void DiscoveryParams::Validate() const {
   laser.Validate();
   odometry.Validate();
   loop_closure.Validate();
+  heading_reference.Validate();
   auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) throw ConfigError(std::string("DiscoveryParams.") + field + " = " + std::to_string(value) + ": " + rule);
   };
@@ -326,6 +327,8 @@ struct MappedScan {
 struct GraphRefinement {
   std::vector<Pose2d> poses;
   int closures = 0, closures_dropped = 0;
+  double axes_rad = 0, axis_share = 0;
+  int headings = 0;
 };
 
 // The map-frame information of a match on (x, y, yaw) in the frame of the matched pose (the pose
@@ -352,6 +355,33 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
   };
   auto at = [](auto& v, int k) -> auto& { return v[static_cast<std::size_t>(k)]; };
   GraphRefinement out;
+  // The heading reference: each scan's walls, the axes from the start scan's (the first scans'
+  // when it sees too little), and whether the floor's walls run along them.
+  const HeadingReferenceParams& hr = params.heading_reference;
+  std::vector<HeadingMeasurement> headings(scans.size());
+  if (hr.enabled) {
+    std::vector<ScanWalls> walls(scans.size());
+    std::vector<double> yaws(scans.size());
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+      walls[k] = ExtractWallLines(scans[k].scan.ranges_m, first_angle, angle_step, hr.lines);
+      yaws[k] = scans[k].online.yaw_rad;
+    }
+    std::size_t first = 0;
+    for (double length = 0; first < scans.size() && length < hr.axis_min_length_m; ++first) {
+      for (const WallLine& line : walls[first].lines) length += line.length_m;
+    }
+    if (EstimateAxes({walls.begin(), walls.begin() + static_cast<std::ptrdiff_t>(first)},
+                     {yaws.begin(), yaws.begin() + static_cast<std::ptrdiff_t>(first)}, hr, out.axes_rad)) {
+      double along = 0, total = 0;
+      for (std::size_t k = 0; k < scans.size(); ++k) {
+        headings[k] = MeasureHeading(walls[k], yaws[k], out.axes_rad, hr);
+        along += headings[k].axis_length_m;
+        total += headings[k].total_length_m;
+      }
+      out.axis_share = total > 0 ? along / total : 0.0;
+    }
+    if (out.axis_share < hr.min_axis_share) headings.assign(scans.size(), HeadingMeasurement{});
+  }
   PoseGraph graph;
   graph.AddNode(scans.front().online);
   std::vector<std::size_t> closure_edges;  // indices into graph.edges()
@@ -385,6 +415,10 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     // The new node starts where the online estimate puts it from the previous scan.
     graph.AddNode(ComposePoses(at(graph.poses(), k - 1), RelativePose(at(scans, k - 1).online, s.online)));
     graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0});
+    if (const HeadingMeasurement& h = at(headings, k); h.valid) {
+      graph.AddHeading({k, h.yaw_rad, 1 / h.variance_rad2, hr.huber});
+      ++out.headings;
+    }
     // Each scan whose walls the online match used: an edge from it, with the information of the
     // end points that matched its walls (firm across a corridor and in heading, weak along it).
     int sources = 0;
@@ -462,6 +496,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     for (std::size_t e = 0; e < graph.edges().size(); ++e) {
       if (!drop[e]) pruned.AddEdge(graph.edges()[e]);
     }
+    for (const PoseGraphHeading& h : graph.headings()) pruned.AddHeading(h);
     pruned.Optimize(lc.optimizer);
     graph = std::move(pruned);
   }
@@ -977,6 +1012,9 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     const GraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
     result.loop_closures = refined.closures;
     result.loop_closures_dropped = refined.closures_dropped;
+    result.heading_axes_rad = refined.axes_rad;
+    result.heading_axis_share = refined.axis_share;
+    result.heading_measurements = refined.headings;
     // Every scan mapped once more, at its optimised pose.
     LogOddsGrid remapped(truth, params);
     pose_error_sum = 0;

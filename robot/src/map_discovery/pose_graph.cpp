@@ -54,6 +54,19 @@ void PoseGraph::AddEdge(const PoseGraphEdge& edge) {
   edges_.push_back(edge);
 }
 
+void PoseGraph::AddHeading(const PoseGraphHeading& heading) {
+  const std::string name = "heading " + std::to_string(headings_.size());
+  if (heading.node < 0 || heading.node >= static_cast<int>(poses_.size())) {
+    throw InputError("<pose graph>", 0, name,
+                     "names node " + std::to_string(heading.node) + " of " + std::to_string(poses_.size()));
+  }
+  if (!std::isfinite(heading.yaw_rad) || !std::isfinite(heading.information) || heading.information < 0 ||
+      !std::isfinite(heading.huber) || heading.huber < 0) {
+    throw InputError("<pose graph>", 0, name, "has a non-finite or negative measurement, information or Huber threshold");
+  }
+  headings_.push_back(heading);
+}
+
 namespace {
 
 // Error and Jacobians of an edge (Grisetti et al. 2010, eq. 30-31, the yaw wrapped).
@@ -108,6 +121,10 @@ double PoseGraph::CostAt(const std::vector<Pose2d>& poses) const {
         Linearise(poses[static_cast<std::size_t>(e.from)], poses[static_cast<std::size_t>(e.to)], e.measured).error;
     cost += RobustCost(error.dot(e.information * error), e.huber, nullptr);
   }
+  for (const PoseGraphHeading& h : headings_) {
+    const double error = WrapAngle(poses[static_cast<std::size_t>(h.node)].yaw_rad - h.yaw_rad);
+    cost += RobustCost(error * error * h.information, h.huber, nullptr);
+  }
   return cost;
 }
 
@@ -118,7 +135,7 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
   PoseGraphSummary summary;
   summary.initial_cost = summary.final_cost = Cost();
   const int n = static_cast<int>(poses_.size());
-  if (n < 2 || edges_.empty()) {
+  if (n < 2 || (edges_.empty() && headings_.empty())) {
     summary.converged = true;
     return summary;
   }
@@ -154,6 +171,15 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
           }
         }
       }
+    }
+    for (const PoseGraphHeading& heading : headings_) {
+      if (heading.node == 0) continue;  // the gauge
+      const double error = WrapAngle(poses_[static_cast<std::size_t>(heading.node)].yaw_rad - heading.yaw_rad);
+      double weight = 1;
+      RobustCost(error * error * heading.information, heading.huber, &weight);
+      const int row = offset(heading.node) + 2;
+      b(row) += weight * heading.information * error;
+      triplets.emplace_back(row, row, weight * heading.information);
     }
     // A node that no edge reaches (other than through node 0) still needs a pivot.
     for (int k = 0; k < size; ++k) triplets.emplace_back(k, k, 0.0);

@@ -21,6 +21,7 @@
 #include "auf/robot/map_discovery/laser.hpp"
 #include "auf/robot/map_discovery/pose_graph.hpp"
 #include "auf/robot/map_discovery/scan_matcher.hpp"
+#include "auf/robot/map_discovery/wall_lines.hpp"
 
 namespace auf::robot {
 
@@ -132,6 +133,12 @@ struct DiscoveryParams {
   ScanMatcher matcher = ScanMatcher::kWallSegments;
   ScanMatchParams matching;             ///< For kWallSegments.
   LoopClosureParams loop_closure;       ///< For kWallSegments.
+  /// With the pose graph: each scan's walls along the building's axes measure its heading
+  /// (wall_lines.hpp), a unary edge on its node. Off by itself on a floor whose walls are mostly
+  /// off two perpendicular axes. Default floors, seeds 1-6 (graph): walls right 86 -> 98.6 %
+  /// (3F) and 76 -> 98.0 % (6F), free cells 97.3 -> 98.0 % and 97.4 -> 98.2 %; the maps turned
+  /// by at most 0.04 degrees instead of up to 0.18 and 0.37.
+  HeadingReferenceParams heading_reference;
   /// The match gate (ScanMatchParams::max_correction_*) widens by this per metre travelled since
   /// the last accepted match, as the odometry drifts; without it one rejection leads to the next.
   double gate_growth_m_per_m = 0.05;
@@ -215,6 +222,12 @@ struct DiscoveryResult {
   MapAgreement online_agreement;        ///< Its agreement with the truth.
   int loop_closures = 0;                ///< Closure edges in the pose graph.
   int loop_closures_dropped = 0;        ///< Found, but dropped as false after the first solve.
+  /// The heading reference (DiscoveryParams::heading_reference): the building's axes in the map
+  /// frame, the share of the scans' wall length along them, and the scans it measured (0 when
+  /// it was off or the floor is not along two axes).
+  double heading_axes_rad = 0;
+  double heading_axis_share = 0;
+  int heading_measurements = 0;
   double pose_graph_shift_mean_m = 0;   ///< How far the graph moved the scans' poses, on average.
   double online_pose_error_mean_m = 0;  ///< Of the online estimates (= pose_error_mean_m without the graph).
   double pose_error_mean_m = 0;         ///< Estimated vs true position at mapped scans.

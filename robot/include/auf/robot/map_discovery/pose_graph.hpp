@@ -5,7 +5,8 @@
 /// measurements with their information matrices, and the poses that explain every edge best are
 /// found by Levenberg-Marquardt on the sparse normal equations (Eigen's sparse Cholesky). Edges
 /// may be robust (Huber on the Mahalanobis distance), so that a false loop closure pulls with a
-/// bounded force. The first node is held fixed (the gauge).
+/// bounded force. Heading priors are unary: an absolute measurement of one node's heading (a wall
+/// along a known axis of the building). The first node is held fixed (the gauge).
 
 #include <Eigen/Core>
 #include <vector>
@@ -28,6 +29,14 @@ struct PoseGraphEdge {
   double huber = 0;
 };
 
+/// An absolute measurement of a node's heading; the error is the wrapped difference.
+struct PoseGraphHeading {
+  int node = 0;
+  double yaw_rad = 0;
+  double information = 1;          ///< Inverse variance, 1 / rad^2.
+  double huber = 0;                ///< As PoseGraphEdge::huber.
+};
+
 struct PoseGraphParams {
   int max_iterations = 50;
   double relative_tolerance = 1e-9;     ///< Stop when the cost falls by less than this share.
@@ -48,10 +57,13 @@ class PoseGraph {
   int AddNode(const Pose2d& initial);
   /// \throws InputError for an edge naming a missing node or a non-finite value.
   void AddEdge(const PoseGraphEdge& edge);
+  /// \throws InputError for a missing node or a non-finite or negative value.
+  void AddHeading(const PoseGraphHeading& heading);
   PoseGraphSummary Optimize(const PoseGraphParams& params = {});
   double Cost() const;
   const std::vector<Pose2d>& poses() const { return poses_; }
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }
+  const std::vector<PoseGraphHeading>& headings() const { return headings_; }
   /// The edge's error, t2v(Z^-1 X_from^-1 X_to), at the current poses.
   Eigen::Vector3d Error(const PoseGraphEdge& edge) const;
 
@@ -59,6 +71,7 @@ class PoseGraph {
   double CostAt(const std::vector<Pose2d>& poses) const;
   std::vector<Pose2d> poses_;
   std::vector<PoseGraphEdge> edges_;
+  std::vector<PoseGraphHeading> headings_;
 };
 
 }  // namespace auf::robot
