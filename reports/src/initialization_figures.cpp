@@ -123,7 +123,8 @@ void AddInitializationFigures(const RunFolder& run, const std::vector<StoredFloo
            run.manifest.value("job", "") == "scenario"
                ? (discovered_any
                       ? "Simulated floors: the ground-truth raster, and the grid the robot built by frontier exploration "
-                        "with scan-to-map matching and a pose graph (walls right = within one cell of the truth; "
+                        "with scan-to-map matching and a pose graph, its headings held by the walls along the floor's two "
+                        "axes where it has them (walls right = within one cell of the truth; "
                         "aligned = after the rigid motion that best maps the robot's path onto the true one; the "
                         "segmentation uses the raster)."
                       : "Simulated floors: the ground-truth raster (laser map discovery runs with --discovery).")
