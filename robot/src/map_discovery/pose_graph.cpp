@@ -96,6 +96,11 @@ Linearised Linearise(const Pose2d& xi, const Pose2d& xj, const Pose2d& z) {
   return out;
 }
 
+// A heading prior's error at `poses`.
+double HeadingError(const std::vector<Pose2d>& poses, const PoseGraphHeading& heading) {
+  return WrapAngle(poses[static_cast<std::size_t>(heading.node)].yaw_rad - heading.yaw_rad);
+}
+
 // Robust cost of a squared Mahalanobis distance s, halved, and its IRLS weight.
 double RobustCost(double s, double huber, double* weight) {
   if (huber <= 0 || s <= huber * huber) {
@@ -122,7 +127,7 @@ double PoseGraph::CostAt(const std::vector<Pose2d>& poses) const {
     cost += RobustCost(error.dot(e.information * error), e.huber, nullptr);
   }
   for (const PoseGraphHeading& h : headings_) {
-    const double error = WrapAngle(poses[static_cast<std::size_t>(h.node)].yaw_rad - h.yaw_rad);
+    const double error = HeadingError(poses, h);
     cost += RobustCost(error * error * h.information, h.huber, nullptr);
   }
   return cost;
@@ -174,7 +179,7 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
     }
     for (const PoseGraphHeading& heading : headings_) {
       if (heading.node == 0) continue;  // the gauge
-      const double error = WrapAngle(poses_[static_cast<std::size_t>(heading.node)].yaw_rad - heading.yaw_rad);
+      const double error = HeadingError(poses_, heading);
       double weight = 1;
       RobustCost(error * error * heading.information, heading.huber, &weight);
       const int row = offset(heading.node) + 2;

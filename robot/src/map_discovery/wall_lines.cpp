@@ -41,21 +41,32 @@ void HeadingReferenceParams::Validate() const {
 namespace {
 
 // Total least squares over points[begin, end): the line through their centroid along the
-// covariance's major axis.
+// scatter matrix's major axis (its eigenvalues ascending: across the line, then along it).
+struct TotalLeastSquares {
+  Point2d mean;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
+  Point2d Along() const { return eigen.eigenvectors().col(1); }
+  Point2d Normal() const { return eigen.eigenvectors().col(0); }
+};
+
+TotalLeastSquares FitTotalLeastSquares(const std::vector<Point2d>& points, std::size_t begin, std::size_t end) {
+  Point2d mean = Point2d::Zero();
+  for (std::size_t i = begin; i < end; ++i) mean += points[i];
+  mean /= static_cast<double>(end - begin);
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (std::size_t i = begin; i < end; ++i) scatter += (points[i] - mean) * (points[i] - mean).transpose();
+  return {mean, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter)};
+}
+
 std::optional<WallLine> FitLine(const std::vector<Point2d>& points, std::size_t begin, std::size_t end,
                                 const WallLineParams& params) {
   const auto n = static_cast<int>(end - begin);
   if (n < params.min_points) return std::nullopt;
-  Point2d mean = Point2d::Zero();
-  for (std::size_t i = begin; i < end; ++i) mean += points[i];
-  mean /= n;
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (std::size_t i = begin; i < end; ++i) scatter += (points[i] - mean) * (points[i] - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);  // ascending eigenvalues
-  const Point2d along = eigen.eigenvectors().col(1);
+  const TotalLeastSquares fit = FitTotalLeastSquares(points, begin, end);
+  const Point2d along = fit.Along();
   double t_min = 0, t_max = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    const double t = (points[i] - mean).dot(along);
+    const double t = (points[i] - fit.mean).dot(along);
     t_min = std::min(t_min, t);
     t_max = std::max(t_max, t);
   }
@@ -65,8 +76,8 @@ std::optional<WallLine> FitLine(const std::vector<Point2d>& points, std::size_t 
   line.points = n;
   // Perpendicular scatter (n - 2 degrees of freedom), at least the laser's; the direction's
   // variance is that over the points' spread along the line.
-  const double sigma2 = std::max(eigen.eigenvalues()(0) / (n - 2), params.range_sigma_m * params.range_sigma_m);
-  line.variance_rad2 = sigma2 / std::max(eigen.eigenvalues()(1), 1e-12);
+  const double sigma2 = std::max(fit.eigen.eigenvalues()(0) / (n - 2), params.range_sigma_m * params.range_sigma_m);
+  line.variance_rad2 = sigma2 / std::max(fit.eigen.eigenvalues()(1), 1e-12);
   double direction = std::atan2(along.y(), along.x());
   if (direction <= -M_PI / 2) direction += M_PI;
   if (direction > M_PI / 2) direction -= M_PI;
@@ -91,14 +102,10 @@ std::pair<double, std::size_t> FarthestFromChord(const std::vector<Point2d>& poi
 
 // The largest distance of points[begin, end) from their total least squares line.
 double LargestResidual(const std::vector<Point2d>& points, std::size_t begin, std::size_t end) {
-  Point2d mean = Point2d::Zero();
-  for (std::size_t i = begin; i < end; ++i) mean += points[i];
-  mean /= static_cast<double>(end - begin);
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (std::size_t i = begin; i < end; ++i) scatter += (points[i] - mean) * (points[i] - mean).transpose();
-  const Point2d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvectors().col(0);
+  const TotalLeastSquares fit = FitTotalLeastSquares(points, begin, end);
+  const Point2d normal = fit.Normal();
   double worst = 0;
-  for (std::size_t i = begin; i < end; ++i) worst = std::max(worst, std::abs((points[i] - mean).dot(normal)));
+  for (std::size_t i = begin; i < end; ++i) worst = std::max(worst, std::abs((points[i] - fit.mean).dot(normal)));
   return worst;
 }
 
