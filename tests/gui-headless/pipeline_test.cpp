@@ -605,6 +605,8 @@ floors:
   EXPECT_LE(*run.metrics.Get("discovery.C.aligned_pose_error_mean_m"), *run.metrics.Get("discovery.C.pose_error_mean_m"));
   EXPECT_LT(std::abs(*run.metrics.Get("discovery.C.alignment_rotation_deg")), 1.0);
   // The floor's walls run along two axes: its scans' walls measured their headings.
+  ASSERT_TRUE(run.metrics.Get("discovery.C.heading_axis_share"));
+  ASSERT_TRUE(run.metrics.Get("discovery.C.heading_measurements"));
   EXPECT_GT(*run.metrics.Get("discovery.C.heading_axis_share"), 0.5);
   EXPECT_GT(*run.metrics.Get("discovery.C.heading_measurements"), 0.5 * *run.metrics.Get("discovery.C.scans"));
   EXPECT_GT(*run.metrics.Get("discovery.C.path_m"), 20.0);
