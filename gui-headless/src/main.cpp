@@ -216,6 +216,10 @@ int main(int argc, char** argv) {
   segment->add_option("--labels", segment_labels, "Label PNG to write (16-bit: 0 = no region, 1..N)")->required();
   segment->add_option("--overlay", segment_overlay, "Coloured overlay PNG to write");
   segment->add_option("--gt", segment_gt, "Ground truth (ipa gray rooms or ROSE2 colours): print the evaluation");
+  segment->add_option("--door-gap", segment_request.params.bridge_max_gap_m,
+                      "Close gaps up to this long (m) in straight walls before segmenting (doors; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
 
   // auf plan
   auto* plan = app.add_subcommand("plan", "Segment and plan the survey of your own map (regions, 0.8 m grids, path)");
@@ -234,6 +238,11 @@ int main(int argc, char** argv) {
       ->required();
   segment_eval->add_option("--resolution", eval_resolution, "Metres per pixel of the images")->capture_default_str();
   segment_eval->add_option("--csv", eval_csv, "Per-map CSV to write");
+  auf::robot::SegmentationParams eval_params;
+  segment_eval->add_option("--door-gap", eval_params.bridge_max_gap_m,
+                           "Close gaps up to this long (m) in straight walls before segmenting (doors; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
 
   // auf recover-peer
   auto* recover_peer = app.add_subcommand(
@@ -390,7 +399,7 @@ int main(int argc, char** argv) {
     } else if (*segment_eval) {
       std::optional<std::filesystem::path> csv;
       if (!eval_csv.empty()) csv = eval_csv;
-      auf::gui::RunSegmentEval(eval_dir, eval_resolution, {}, std::cout, csv);
+      auf::gui::RunSegmentEval(eval_dir, eval_resolution, eval_params, std::cout, csv);
     } else if (*recover_peer) {
       recover_request.data_dir = recover_dir;
       if (!recover_out.empty()) recover_request.out_dir = recover_out;

@@ -479,6 +479,13 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
   EXPECT_NE(eval.out.find("floorA"), std::string::npos) << eval.out;
   EXPECT_NE(eval.out.find("mean"), std::string::npos) << eval.out;
   EXPECT_NE(ReadText(dir / "eval.csv").find("set,floorA,"), std::string::npos);
+  // Doorway closing is an option of both commands, bounded.
+  const CommandResult doors = RunAuf("segment-eval " + (dir / "set").string() + " --resolution 0.1 --door-gap 1", dir.path());
+  ASSERT_EQ(doors.exit_code, 0) << doors.err;
+  EXPECT_NE(doors.out.find("floorA"), std::string::npos) << doors.out;
+  const CommandResult too_wide = RunAuf("segment-eval " + (dir / "set").string() + " --door-gap 7", dir.path());
+  EXPECT_NE(too_wide.exit_code, 0);
+  EXPECT_NE(too_wide.err.find("door-gap"), std::string::npos) << too_wide.err;
   const CommandResult empty = RunAuf("segment-eval " + dir.path().string() + "/gen/studies", dir.path());
   EXPECT_EQ(empty.exit_code, 2);
 }

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <set>
+#include <utility>
 
 #include "auf/core/error.hpp"
 #include "auf/core/io/map_io.hpp"
@@ -14,8 +16,8 @@ namespace auf::robot {
 namespace {
 
 // A corridor (y in [0, 2) m) along x in [0, 12) m with three 4 x 4 m rooms above it (y in
-// [2.2, 6.2) m), each behind a 0.9 m door; walls 0.2 m thick, drawn at any resolution.
-OccupancyGrid CorridorWithRooms(double res, double wall_m = 0.2) {
+// [2.2, 6.2) m), each behind a door (0.9 m unless told); walls 0.2 m thick, drawn at any resolution.
+OccupancyGrid CorridorWithRooms(double res, double wall_m = 0.2, double door_m = 0.9) {
   const double width_m = 12.4, height_m = 6.6;
   const int w = static_cast<int>(std::lround(width_m / res)), h = static_cast<int>(std::lround(height_m / res));
   OccupancyGrid map(w, h, res, {}, OccupancyGrid::kOccupied);
@@ -26,7 +28,7 @@ OccupancyGrid CorridorWithRooms(double res, double wall_m = 0.2) {
       const int room = static_cast<int>(std::floor(x / 4));
       const double room_x = x - room * 4;
       const bool in_room = x >= 0 && x < 12 && y >= 2 + wall_m && y < 6.2 && room_x >= wall_m / 2 && room_x < 4 - wall_m / 2;
-      const bool door = x >= 0 && x < 12 && y >= 2 && y < 2 + wall_m && std::abs(room_x - 2) < 0.45;
+      const bool door = x >= 0 && x < 12 && y >= 2 && y < 2 + wall_m && std::abs(room_x - 2) < door_m / 2;
       if (corridor || in_room || door) map.at({c, r}) = OccupancyGrid::kFree;
     }
   }
@@ -70,6 +72,64 @@ TEST(Segmentation, SplitsRoomsBehindDoorsInThinWalls) {
   EXPECT_NE(LabelAt(result.regions, {1.8, 4.4}), LabelAt(result.regions, {5.8, 4.4}));
 }
 
+// Cells free in the map that the segmentation closed as a doorway.
+int BridgedCells(const OccupancyGrid& map, const SegmentationResult& result) {
+  int bridged = 0;
+  for (std::size_t i = 0; i < map.cells().size(); ++i) {
+    if (map.cells()[i] == OccupancyGrid::kFree && result.regions.labels[i] != 0 && result.cleaned.labels[i] == 0) ++bridged;
+  }
+  return bridged;
+}
+
+TEST(Segmentation, ClosesDoorsInStraightWallsButNotWideOpenings) {
+  // Each 0.9 m door of the corridor's wall is drawn shut (one cell line across it, about 18 cells
+  // each at 0.05 m); the door cells still belong to a region.
+  SegmentationParams on;
+  on.bridge_max_gap_m = 1.0;
+  const OccupancyGrid doors = CorridorWithRooms(0.05, 0.1);
+  const SegmentationResult closed = SegmentMap(doors, on);
+  EXPECT_EQ(closed.region_count, 4);
+  EXPECT_GE(BridgedCells(doors, closed), 3 * 17);
+  EXPECT_LE(BridgedCells(doors, closed), 3 * 2 * 19);
+  for (double x : {2.0, 6.0, 10.0}) EXPECT_NE(LabelAt(closed.regions, {x, 2.05}), 0) << "door at x = " << x;
+  const SegmentationResult open = SegmentMap(doors);  // off by default
+  EXPECT_EQ(BridgedCells(doors, open), 0);
+  EXPECT_EQ(open.region_count, 4);
+  // Openings of 2.4 m are no doors: nothing closes, and every room stays its own region.
+  const OccupancyGrid wide = CorridorWithRooms(0.05, 0.1, 2.4);
+  EXPECT_EQ(BridgedCells(wide, SegmentMap(wide, on)), 0);
+}
+
+TEST(Segmentation, SmallZonesOpenWideOntoANeighbourAreFragmentsOfIt) {
+  // A 6 x 2.5 m room with a 0.4 x 0.7 m pillar 2 m from one end: the pillar cuts a 5 m2 zone off
+  // that opens onto the rest of the room on both sides of it.
+  auto room = [](double wall_x, double door_from, double door_to, bool pillar) {
+    const double res = 0.05;
+    const int w = static_cast<int>(std::lround(6.4 / res)), h = static_cast<int>(std::lround(2.9 / res));
+    OccupancyGrid map(w, h, res, {}, OccupancyGrid::kOccupied);
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const double x = (c + 0.5) * res - 0.2, y = (r + 0.5) * res - 0.2;
+        const bool inside = x >= 0 && x < 6 && y >= 0 && y < 2.5;
+        const bool blocked = pillar ? (x >= 2 && x < 2.4 && y >= 0.9 && y < 1.6)
+                                    : (x >= wall_x && x < wall_x + 0.2 && !(y >= door_from && y < door_to));
+        if (inside && !blocked) map.at({c, r}) = OccupancyGrid::kFree;
+      }
+    }
+    return map;
+  };
+  SegmentationParams off;
+  off.fragment_area_m2 = 0;
+  const OccupancyGrid pillar = room(0, 0, 0, true);
+  EXPECT_EQ(SegmentMap(pillar, off).region_count, 2);
+  EXPECT_EQ(SegmentMap(pillar).region_count, 1);
+  // A 6 m2 closet behind a 0.9 m door is a room, not a fragment.
+  const OccupancyGrid closet = room(2.5, 0.8, 1.7, false);
+  const SegmentationResult result = SegmentMap(closet);
+  EXPECT_EQ(result.region_count, 2);
+  EXPECT_NE(LabelAt(result.regions, {1.2, 1.2}), LabelAt(result.regions, {4.5, 1.2}));
+}
+
 TEST(Segmentation, TheSameParametersHoldAtAnyResolution) {
   for (double res : {0.025, 0.05, 0.1}) {
     EXPECT_EQ(SegmentMap(CorridorWithRooms(res)).region_count, 4) << res << " m per cell";
@@ -109,6 +169,22 @@ TEST(Segmentation, IsDeterministicAndRejectsBadInput) {
     FAIL() << "no ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("merge_value_ratio"), std::string::npos) << e.what();
+  }
+  for (auto [field, set] : std::initializer_list<std::pair<const char*, void (*)(SegmentationParams&)>>{
+           {"bridge_max_gap_m", [](SegmentationParams& p) { p.bridge_max_gap_m = -1; }},
+           {"bridge_min_support_m", [](SegmentationParams& p) { p.bridge_min_support_m = 0; }},
+           {"bridge_support_fraction", [](SegmentationParams& p) { p.bridge_support_fraction = 1.5; }},
+           {"fragment_area_m2", [](SegmentationParams& p) { p.fragment_area_m2 = -1; }},
+           {"fragment_contour_fraction", [](SegmentationParams& p) { p.fragment_contour_fraction = 0; }},
+           {"fragment_value_ratio", [](SegmentationParams& p) { p.fragment_value_ratio = std::nan(""); }}}) {
+    SegmentationParams params;
+    set(params);
+    try {
+      SegmentMap(map, params);
+      ADD_FAILURE() << field << ": no ConfigError";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "auf/core/error.hpp"
 #include "segmentation/free_space_mask.hpp"
@@ -23,12 +24,22 @@ void SegmentationParams::Validate() const {
   require(ray_open_radius_m >= 0 && ray_open_radius_m <= 1, "ray_open_radius_m", ray_open_radius_m, "must be in [0, 1]");
   require(max_clutter_area_m2 >= 0, "max_clutter_area_m2", max_clutter_area_m2, "must be >= 0");
   require(min_free_area_m2 >= 0, "min_free_area_m2", min_free_area_m2, "must be >= 0");
+  require(bridge_max_gap_m >= 0 && bridge_max_gap_m <= 5, "bridge_max_gap_m", bridge_max_gap_m, "must be in [0, 5]");
+  require(bridge_min_support_m > 0 && bridge_min_support_m <= 10, "bridge_min_support_m", bridge_min_support_m,
+          "must be in (0, 10]");
+  require(bridge_support_fraction > 0 && bridge_support_fraction <= 1, "bridge_support_fraction", bridge_support_fraction,
+          "must be in (0, 1]");
   require(level_step_m > 0 && level_step_m <= 1, "level_step_m", level_step_m, "must be in (0, 1]");
   require(ripple_contour_fraction > 0 && ripple_contour_fraction <= 1, "ripple_contour_fraction",
           ripple_contour_fraction, "must be in (0, 1]");
   require(merge_passage_ratio >= 0 && merge_passage_ratio <= 1, "merge_passage_ratio", merge_passage_ratio, "must be in [0, 1]");
   require(merge_value_ratio >= 0 && merge_value_ratio <= 1, "merge_value_ratio", merge_value_ratio, "must be in [0, 1]");
   require(min_region_area_m2 >= 0, "min_region_area_m2", min_region_area_m2, "must be >= 0");
+  require(fragment_area_m2 >= 0, "fragment_area_m2", fragment_area_m2, "must be >= 0");
+  require(fragment_contour_fraction > 0 && fragment_contour_fraction <= 1, "fragment_contour_fraction",
+          fragment_contour_fraction, "must be in (0, 1]");
+  require(fragment_value_ratio >= 0 && fragment_value_ratio <= 1, "fragment_value_ratio", fragment_value_ratio,
+          "must be in [0, 1]");
 }
 
 int CountRegions(const RegionLabels& labels) {
@@ -103,6 +114,58 @@ cv::Mat CleanFreeSpace(const OccupancyGrid& map, const SegmentationParams& param
     }
   }
   return free_mask;
+}
+
+// Step 1b: doorways and wall breaks closed along the walls they interrupt. Straight walls come
+// from a probabilistic Hough transform over the wall cells; a gap of at most bridge_max_gap_m
+// along one of them, with wall cells over at least bridge_min_support_m on both sides of it, is
+// drawn shut where it crosses free space. Rooms then meet only where no wall lines up (open
+// plans, corridor junctions), and the zones below no longer bulge through their doors.
+// Returns the cells closed (255).
+cv::Mat BridgeWallGaps(const cv::Mat& walls, cv::Mat& free_mask, const SegmentationParams& params, double res) {
+  cv::Mat bridges = cv::Mat::zeros(free_mask.size(), CV_8U);
+  const int max_gap = Cells(params.bridge_max_gap_m, res);
+  const int support = std::max(2, Cells(params.bridge_min_support_m, res));
+  if (max_gap < 1) return bridges;
+  cv::Mat near_wall;
+  cv::dilate(walls, near_wall, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  std::vector<cv::Vec4i> lines;
+  cv::HoughLinesP(walls, lines, 1.0, CV_PI / 180.0, support, 2 * support, max_gap);
+  std::vector<cv::Point> pixels;
+  std::vector<std::uint8_t> on_wall;
+  for (const cv::Vec4i& line : lines) {
+    cv::LineIterator it(near_wall, cv::Point(line[0], line[1]), cv::Point(line[2], line[3]), 8);
+    pixels.resize(static_cast<std::size_t>(it.count));
+    on_wall.resize(pixels.size());
+    for (int k = 0; k < it.count; ++k, ++it) {
+      pixels[static_cast<std::size_t>(k)] = it.pos();
+      on_wall[static_cast<std::size_t>(k)] = near_wall.at<std::uint8_t>(it.pos()) != 0;
+    }
+    // Prefix sums of wall pixels, for the support on either side of a gap.
+    std::vector<int> prefix(pixels.size() + 1, 0);
+    for (std::size_t k = 0; k < pixels.size(); ++k) prefix[k + 1] = prefix[k] + on_wall[k];
+    const int n = static_cast<int>(pixels.size());
+    const int need = static_cast<int>(std::ceil(params.bridge_support_fraction * support));
+    for (int k = 0; k < n;) {
+      if (on_wall[static_cast<std::size_t>(k)]) {
+        ++k;
+        continue;
+      }
+      int end = k;
+      while (end < n && !on_wall[static_cast<std::size_t>(end)]) ++end;
+      const int gap = end - k;
+      if (gap <= max_gap && k >= support && n - end >= support && prefix[k] - prefix[k - support] >= need &&
+          prefix[end + support] - prefix[end] >= need) {
+        for (int j = k; j < end; ++j) {
+          const cv::Point& p = pixels[static_cast<std::size_t>(j)];
+          if (free_mask.at<std::uint8_t>(p)) bridges.at<std::uint8_t>(p) = 255;
+        }
+      }
+      k = end;
+    }
+  }
+  free_mask.setTo(0, bridges);
+  return bridges;
 }
 
 // The zones of a segmentation and their adjacency, merged with a union-find. A zone's value is its
@@ -274,31 +337,55 @@ void MergeSimilar(ZoneGraph& graph, double passage_ratio, double value_ratio) {
   }
 }
 
-// Step 6: tiny zones join the neighbour with the longest shared boundary; isolated ones go.
-void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
+// The roots under `max_cells` cells, smallest first.
+std::vector<int> SmallZonesSmallestFirst(const ZoneGraph& graph, std::int64_t max_cells) {
   std::vector<int> order;
   for (int z = 0; z < graph.size(); ++z) {
-    if (graph.IsRoot(z) && graph.area(z) < min_cells) order.push_back(z);
+    if (graph.IsRoot(z) && !graph.IsDropped(z) && graph.area(z) < max_cells) order.push_back(z);
   }
   std::sort(order.begin(), order.end(), [&graph](int x, int y) {
     return graph.area(x) != graph.area(y) ? graph.area(x) < graph.area(y) : x < y;
   });
-  for (int z : order) {
+  return order;
+}
+
+// The neighbour a root shares the longest boundary with (lowest id on ties; -1 if none) and that length.
+std::pair<int, std::int64_t> LongestBoundaryNeighbour(const ZoneGraph& graph, int root) {
+  int best = -1;
+  std::int64_t best_length = 0;
+  for (const auto& [n, edge] : graph.neighbours(root)) {
+    if (edge.length > best_length || (edge.length == best_length && n < best)) {
+      best = n;
+      best_length = edge.length;
+    }
+  }
+  return {best, best_length};
+}
+
+// Step 6: tiny zones join the neighbour with the longest shared boundary; isolated ones go.
+void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
+  for (int z : SmallZonesSmallestFirst(graph, min_cells)) {
     const int root = graph.Find(z);
     if (graph.area(root) >= min_cells || graph.IsDropped(root)) continue;
-    int best = -1;
-    std::int64_t best_length = 0;
-    for (const auto& [n, edge] : graph.neighbours(root)) {
-      if (edge.length > best_length || (edge.length == best_length && n < best)) {
-        best = n;
-        best_length = edge.length;
-      }
-    }
+    const int best = LongestBoundaryNeighbour(graph, root).first;
     if (best < 0) {
       graph.Drop(root);
     } else {
       graph.Merge(root, best);
     }
+  }
+}
+
+// Step 6b: small zones open wide onto a neighbour are fragments of it, not rooms (a room behind a
+// door shares a door's width of its contour): they merge, smallest first.
+void MergeFragments(ZoneGraph& graph, std::int64_t max_cells, double contour_fraction, double value_ratio) {
+  for (int z : SmallZonesSmallestFirst(graph, max_cells)) {
+    const int root = graph.Find(z);
+    if (root != z || graph.area(root) >= max_cells) continue;
+    const auto [best, length] = LongestBoundaryNeighbour(graph, root);
+    if (best < 0 || static_cast<double>(length) < contour_fraction * static_cast<double>(graph.contour(root))) continue;
+    const double low = std::min(graph.value(root), graph.value(best)), high = std::max(graph.value(root), graph.value(best));
+    if (low >= value_ratio * high - 1e-6) graph.Merge(root, best);
   }
 }
 
@@ -330,9 +417,22 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   const int w = map.width_cells(), h = map.height_cells();
   const double res = map.resolution_m();
   const GridGeometry geometry{w, h, res, map.origin().position_m};
-  const cv::Mat free_mask = CleanFreeSpace(map, params);
-  if (cv::countNonZero(free_mask) == 0) {
+  const cv::Mat cleaned = CleanFreeSpace(map, params);
+  if (cv::countNonZero(cleaned) == 0) {
     throw EmptyCoverage("segmentation: the map has no free area of at least " + std::to_string(params.min_free_area_m2) + " m2");
+  }
+  cv::Mat free_mask = cleaned.clone();
+  cv::Mat bridges;
+  {
+    // Wall cells: the map's occupied cells that cleaning left blocked (clutter is not a wall).
+    cv::Mat walls(h, w, CV_8U);
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const bool occupied = map.cells()[static_cast<std::size_t>(r) * w + c] == OccupancyGrid::kOccupied;
+        walls.at<std::uint8_t>(r, c) = occupied && !cleaned.at<std::uint8_t>(r, c) ? 255 : 0;
+      }
+    }
+    bridges = BridgeWallGaps(walls, free_mask, params, res);
   }
   SegmentationResult result;
   result.cleaned.geometry = geometry;
@@ -428,18 +528,39 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
       }
     }
   }
+  // The closed gaps belong to the zones beside them (nearest first), with no clearance: a bridged
+  // door is a boundary and never a passage.
+  {
+    std::vector<cv::Point> frontier;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        if (zone.at<int>(r, c) >= 0) frontier.emplace_back(c, r);
+      }
+    }
+    for (std::size_t head = 0; head < frontier.size(); ++head) {
+      const cv::Point p = frontier[head];
+      const cv::Point next[4] = {{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
+      for (const cv::Point& q : next) {
+        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || !bridges.at<std::uint8_t>(q) || zone.at<int>(q) >= 0) continue;
+        zone.at<int>(q) = zone.at<int>(p);
+        frontier.push_back(q);
+      }
+    }
+  }
   cv::Mat clearance_m = distance * res;
   ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, zones);
   cv::Mat original_free(h, w, CV_8U);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) original_free.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 1 : 0;
   }
-  result.grouped = Relabel(graph, zone, free_mask, geometry);
+  result.grouped = Relabel(graph, zone, cleaned, geometry);
   RemoveRipples(graph, params.ripple_contour_fraction);
-  result.ripples_removed = Relabel(graph, zone, free_mask, geometry);
+  result.ripples_removed = Relabel(graph, zone, cleaned, geometry);
   MergeSimilar(graph, params.merge_passage_ratio, params.merge_value_ratio);
-  result.merged = Relabel(graph, zone, free_mask, geometry);
+  result.merged = Relabel(graph, zone, cleaned, geometry);
   RemoveTinyZones(graph, static_cast<std::int64_t>(std::ceil(params.min_region_area_m2 / (res * res))));
+  MergeFragments(graph, static_cast<std::int64_t>(std::ceil(params.fragment_area_m2 / (res * res))),
+                 params.fragment_contour_fraction, params.fragment_value_ratio);
   result.regions = Relabel(graph, zone, original_free, geometry);
   result.region_count = CountRegions(result.regions);
   return result;

@@ -4,6 +4,12 @@
 /// (Mielle, Magnusson, Lilienthal 2018):
 ///   1. cleaning of raw SLAM maps: unknown speckle and gaps between laser rays are closed, thin
 ///      rays into unknown space opened away, small clutter ignored, small free islands dropped;
+///      optionally (`bridge_max_gap_m` > 0; off by default) doorways closed: a gap of at most that
+///      length in a straight wall (a probabilistic Hough transform over the occupied cells) is drawn
+///      shut for the steps below, so rooms meet only where no wall lines up; its cells join the zone
+///      beside them. It raises the furnished ipa maps' MCC by 0.01, but on the generated floors it
+///      moves the ring corridor's principal axis, and with it the survey path of signal recovery,
+///      whose abnormal-flag precision fell from 0.48 to 0.40 over three seeds;
 ///   2. the free-space image (each cell = radius of the largest inscribed disc covering it);
 ///   3. grouping of connected cells of equal value into zones, grown from their cores (cells whose
 ///      clearance is at least merge_passage_ratio of the value), so that the discs of two rooms
@@ -14,7 +20,9 @@
 ///      the passage between them (the largest clearance on their shared boundary: half the
 ///      opening's width) is at least `merge_passage_ratio` of the smaller zone's value (its mean
 ///      free-space value) and the values are within `merge_value_ratio`; doors keep rooms apart;
-///   6. removal of tiny zones into the neighbour they share most boundary with.
+///   6. removal of tiny zones into the neighbour they share most boundary with; then small zones
+///      that open wide onto a neighbour of similar value (clutter cutting a room of a raw map into
+///      pieces; a room behind a door shares only the door's width) merge into it.
 /// Every length is in metres, so the same parameters hold at any map resolution. The defaults were
 /// chosen once for all maps by a grid search on the development maps (shared/data/maps: ipa bare
 /// and furnished, ROSE2), maximising the mean MCC over all three sets together.
@@ -33,12 +41,18 @@ struct SegmentationParams {
   double ray_open_radius_m = 0.15;       ///< Free strands narrower than twice this (laser rays) are removed.
   double max_clutter_area_m2 = 0.25;     ///< Obstacle blobs up to this area inside free space are ignored.
   double min_free_area_m2 = 2.0;         ///< Free components smaller than this are dropped.
+  double bridge_max_gap_m = 0.0;         ///< Gaps up to this long in a straight wall (doors) close (0 = off).
+  double bridge_min_support_m = 1.0;     ///< Straight wall needed on each side of such a gap.
+  double bridge_support_fraction = 0.7;  ///< Share of that length that must be wall cells.
   // --- segmentation ---
   double level_step_m = 0.05;            ///< Free-space radius quantisation.
   double ripple_contour_fraction = 0.30; ///< Share of contour with one neighbour that makes a ripple.
   double merge_passage_ratio = 0.80;     ///< Passage half-width / smaller zone value needed to merge.
   double merge_value_ratio = 0.60;       ///< Smaller / larger zone value needed to merge.
-  double min_region_area_m2 = 3.0;       ///< Zones smaller than this (a 1.5 x 2 m closet) join a neighbour.
+  double min_region_area_m2 = 4.0;       ///< Zones smaller than this (a 2 x 2 m closet) join a neighbour.
+  double fragment_area_m2 = 8.0;          ///< Zones smaller than this (0 = none) are fragments of a
+  double fragment_contour_fraction = 0.2; ///< neighbour they share this share of contour with,
+  double fragment_value_ratio = 0.75;     ///< if its value is within this ratio: they merge into it.
   void Validate() const;                 ///< Throws ConfigError naming the field.
 };
 
