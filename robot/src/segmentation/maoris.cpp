@@ -530,7 +530,7 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   }
   // The closed gaps belong to the zones beside them (nearest first), with no clearance: a bridged
   // door is a boundary and never a passage.
-  {
+  if (cv::countNonZero(bridges) > 0) {
     std::vector<cv::Point> frontier;
     for (int r = 0; r < h; ++r) {
       for (int c = 0; c < w; ++c) {
