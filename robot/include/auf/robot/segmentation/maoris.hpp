@@ -8,8 +8,9 @@
 ///      length in a straight wall (a probabilistic Hough transform over the occupied cells) is drawn
 ///      shut for the steps below, so rooms meet only where no wall lines up; its cells join the zone
 ///      beside them. It raises the furnished ipa maps' MCC by 0.01, but on the generated floors it
-///      moves the ring corridor's principal axis, and with it the survey path of signal recovery,
-///      whose abnormal-flag precision fell from 0.48 to 0.40 over three seeds;
+///      moves the door cells between the corridor and the rooms, and with them the survey grids
+///      and path (4030 -> 3945 grid points on the pipeline test's floor A); signal recovery's
+///      abnormal-flag precision there fell from 0.48 to 0.40 over three seeds, unexplained yet;
 ///   2. the free-space image (each cell = radius of the largest inscribed disc covering it);
 ///   3. grouping of connected cells of equal value into zones, grown from their cores (cells whose
 ///      clearance is at least merge_passage_ratio of the value), so that the discs of two rooms
