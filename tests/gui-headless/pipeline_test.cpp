@@ -456,6 +456,12 @@ TEST(Cli, SegmentWritesLabelsAndOverlayAndScoresAgainstGroundTruth) {
     }
   }
   EXPECT_GT(render::DecodePng(ReadText(dir / "overlay.png"), "overlay").width_px, 500);
+  // With the floor's doors closed first: the rooms stay, the door cells change hands.
+  const CommandResult closing = RunAuf("segment " + yaml.string() + " --door-gap 1.2 --labels " + (dir / "doors.png").string(), dir.path());
+  ASSERT_EQ(closing.exit_code, 0) << closing.err;
+  const RegionLabels closed = ReadLabelPng(dir / "doors.png", labels.geometry);
+  EXPECT_NEAR(robot::CountRegions(closed), robot::CountRegions(labels), 2);
+  EXPECT_NE(closed.labels, labels.labels);
   // auf plan on the same map: a complete folder with the plan and its metrics.
   const CommandResult planned = RunAuf("plan " + yaml.string() + " --out " + (dir / "plan").string(), dir.path());
   ASSERT_EQ(planned.exit_code, 0) << planned.err;
