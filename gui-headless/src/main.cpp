@@ -216,8 +216,8 @@ int main(int argc, char** argv) {
   segment->add_option("--labels", segment_labels, "Label PNG to write (16-bit: 0 = no region, 1..N)")->required();
   segment->add_option("--overlay", segment_overlay, "Coloured overlay PNG to write");
   segment->add_option("--gt", segment_gt, "Ground truth (ipa gray rooms or ROSE2 colours): print the evaluation");
-  segment->add_option("--door-gap", segment_request.params.bridge_max_gap_m,
-                      "Close gaps up to this long (m) in straight walls before segmenting (doors; 0 = off)")
+  const char* door_gap_help = "Close gaps up to this long (m) in straight walls before segmenting (doors; 0 = off)";
+  segment->add_option("--door-gap", segment_request.params.bridge_max_gap_m, door_gap_help)
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));
 
@@ -239,8 +239,7 @@ int main(int argc, char** argv) {
   segment_eval->add_option("--resolution", eval_resolution, "Metres per pixel of the images")->capture_default_str();
   segment_eval->add_option("--csv", eval_csv, "Per-map CSV to write");
   auf::robot::SegmentationParams eval_params;
-  segment_eval->add_option("--door-gap", eval_params.bridge_max_gap_m,
-                           "Close gaps up to this long (m) in straight walls before segmenting (doors; 0 = off)")
+  segment_eval->add_option("--door-gap", eval_params.bridge_max_gap_m, door_gap_help)
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));
 

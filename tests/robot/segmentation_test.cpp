@@ -123,6 +123,10 @@ TEST(Segmentation, SmallZonesOpenWideOntoANeighbourAreFragmentsOfIt) {
   const OccupancyGrid pillar = room(0, 0, 0, true);
   EXPECT_EQ(SegmentMap(pillar, off).region_count, 2);
   EXPECT_EQ(SegmentMap(pillar).region_count, 1);
+  // Only a neighbour of similar value takes a fragment: asked for equal values, the two parts stay.
+  SegmentationParams equal_values;
+  equal_values.fragment_value_ratio = 1.0;
+  EXPECT_EQ(SegmentMap(pillar, equal_values).region_count, 2);
   // A 6 m2 closet behind a 0.9 m door is a room, not a fragment.
   const OccupancyGrid closet = room(2.5, 0.8, 1.7, false);
   const SegmentationResult result = SegmentMap(closet);

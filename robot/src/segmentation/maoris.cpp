@@ -1,6 +1,7 @@
 #include "auf/robot/segmentation/maoris.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -131,21 +132,22 @@ cv::Mat BridgeWallGaps(const cv::Mat& walls, cv::Mat& free_mask, const Segmentat
   cv::dilate(walls, near_wall, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   std::vector<cv::Vec4i> lines;
   cv::HoughLinesP(walls, lines, 1.0, CV_PI / 180.0, support, 2 * support, max_gap);
+  const int need = static_cast<int>(std::ceil(params.bridge_support_fraction * support));
   std::vector<cv::Point> pixels;
   std::vector<std::uint8_t> on_wall;
+  std::vector<int> prefix;  // wall pixels before each pixel, for the support on either side of a gap
   for (const cv::Vec4i& line : lines) {
     cv::LineIterator it(near_wall, cv::Point(line[0], line[1]), cv::Point(line[2], line[3]), 8);
-    pixels.resize(static_cast<std::size_t>(it.count));
+    const int n = it.count;
+    pixels.resize(static_cast<std::size_t>(n));
     on_wall.resize(pixels.size());
-    for (int k = 0; k < it.count; ++k, ++it) {
-      pixels[static_cast<std::size_t>(k)] = it.pos();
-      on_wall[static_cast<std::size_t>(k)] = near_wall.at<std::uint8_t>(it.pos()) != 0;
+    prefix.assign(pixels.size() + 1, 0);
+    for (int k = 0; k < n; ++k, ++it) {
+      const auto at = static_cast<std::size_t>(k);
+      pixels[at] = it.pos();
+      on_wall[at] = near_wall.at<std::uint8_t>(it.pos()) != 0;
+      prefix[at + 1] = prefix[at] + on_wall[at];
     }
-    // Prefix sums of wall pixels, for the support on either side of a gap.
-    std::vector<int> prefix(pixels.size() + 1, 0);
-    for (std::size_t k = 0; k < pixels.size(); ++k) prefix[k + 1] = prefix[k] + on_wall[k];
-    const int n = static_cast<int>(pixels.size());
-    const int need = static_cast<int>(std::ceil(params.bridge_support_fraction * support));
     for (int k = 0; k < n;) {
       if (on_wall[static_cast<std::size_t>(k)]) {
         ++k;
@@ -422,8 +424,8 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     throw EmptyCoverage("segmentation: the map has no free area of at least " + std::to_string(params.min_free_area_m2) + " m2");
   }
   cv::Mat free_mask = cleaned.clone();
-  cv::Mat bridges;
-  {
+  cv::Mat bridges;  // empty unless doorways are closed
+  if (params.bridge_max_gap_m > 0) {
     // Wall cells: the map's occupied cells that cleaning left blocked (clutter is not a wall).
     cv::Mat walls(h, w, CV_8U);
     for (int r = 0; r < h; ++r) {
@@ -530,18 +532,27 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   }
   // The closed gaps belong to the zones beside them (nearest first), with no clearance: a bridged
   // door is a boundary and never a passage.
-  if (cv::countNonZero(bridges) > 0) {
+  if (!bridges.empty() && cv::countNonZero(bridges) > 0) {
+    auto open_bridge = [&](const cv::Point& q) {
+      return q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && bridges.at<std::uint8_t>(q) && zone.at<int>(q) < 0;
+    };
+    auto next = [](const cv::Point& p) {
+      return std::array<cv::Point, 4>{{{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}}};
+    };
+    // Breadth-first from the zone cells beside a closed gap, in row-major order.
     std::vector<cv::Point> frontier;
     for (int r = 0; r < h; ++r) {
       for (int c = 0; c < w; ++c) {
-        if (zone.at<int>(r, c) >= 0) frontier.emplace_back(c, r);
+        const cv::Point p(c, r);
+        if (zone.at<int>(p) < 0) continue;
+        const auto around = next(p);
+        if (std::any_of(around.begin(), around.end(), open_bridge)) frontier.push_back(p);
       }
     }
     for (std::size_t head = 0; head < frontier.size(); ++head) {
       const cv::Point p = frontier[head];
-      const cv::Point next[4] = {{p.x + 1, p.y}, {p.x - 1, p.y}, {p.x, p.y + 1}, {p.x, p.y - 1}};
-      for (const cv::Point& q : next) {
-        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || !bridges.at<std::uint8_t>(q) || zone.at<int>(q) >= 0) continue;
+      for (const cv::Point& q : next(p)) {
+        if (!open_bridge(q)) continue;
         zone.at<int>(q) = zone.at<int>(p);
         frontier.push_back(q);
       }
