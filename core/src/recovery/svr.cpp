@@ -20,7 +20,7 @@ void SvrSettings::Validate() const {
   require(c > 0, "c", c);
   require(gamma_per_m2 > 0, "gamma_per_m2", gamma_per_m2);
   require(epsilon_db > 0, "epsilon_db", epsilon_db);
-  require(tolerance > 0, "tolerance", tolerance);
+  require(tolerance_db > 0, "tolerance_db", tolerance_db);
 }
 
 namespace {
@@ -54,7 +54,7 @@ SvrModel SvrModel::Train(const std::vector<Point2d>& x_m, const std::vector<doub
   param.kernel_type = RBF;
   param.gamma = settings.gamma_per_m2;
   param.cache_size = 64;
-  param.eps = settings.tolerance;
+  param.eps = settings.tolerance_db;
   param.C = settings.c;
   param.p = settings.epsilon_db;
   param.shrinking = 1;

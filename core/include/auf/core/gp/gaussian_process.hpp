@@ -71,11 +71,14 @@ struct FitParams {
   int max_iterations = 100;                         ///< L-BFGS-B iterations per start.
   double gradient_tolerance = 1e-5;                 ///< Stop when the projected gradient's norm is below this.
   /// Also stop when an iteration improves the log likelihood by less than this share of it. A
-  /// task's likelihood is some -700 nats at 250 readings, so 1e-5 stops within 0.01 nat of the
-  /// optimum, far inside its statistical resolution (hyperparameters one standard error apart
-  /// differ by about half a nat). Peer data, 1000 scans: 10.4 instead of 13.8 evaluations per fit
-  /// at 1e-9 (the scipy default's order), every flag and map value the same to 3 decimals.
-  double relative_tolerance = 1e-5;
+  /// task's likelihood is some -700 nats at 250 readings, so 1e-4 stops within 0.07 nat of the
+  /// optimum, inside its statistical resolution (hyperparameters one standard error apart differ
+  /// by about half a nat). Peer data, 1000 scans: 13.8 evaluations per fit at 1e-9 (the scipy
+  /// default's order), 10.4 at 1e-5 (before the profile likelihood), and with it 7.2 at 1e-5 and
+  /// 6.3 at 1e-4: stages (b) and (d) 6 % faster, flags and maps equal (precision 0.941 both,
+  /// recall 0.979 against 0.977, map RMSE 0.729 / 0.929 dB against 0.732 / 0.929). 1e-3 saves
+  /// another 15 % but loses precision (0.935) and map quality (0.740 dB).
+  double relative_tolerance = 1e-4;
   void Validate() const;                            ///< Throws ConfigError naming the field.
 };
 
