@@ -121,6 +121,58 @@ TEST(LostRecovery, RecoversOneBandFromTheOtherWithinTheNoise) {
   EXPECT_GT(report.floor_median_difference_db, 8);
 }
 
+TEST(LostRecovery, CrossValidatesTheRegionsModelsItChoosesFor) {
+  // Six 5 m wide rooms in a row, the band difference 5 and 15 dB in turn (every other wall costs
+  // 5 GHz more), flat within each room. The rooms' own models need no detail; a floor-wide model
+  // must follow every step. Cross-validating the regions' models picks the
+  // smoothest kernel, and their recovered readings are closer to the truth than with the
+  // settings a floor-wide cross-validation picks for them (2.08 against 2.23 dB here).
+  Rng rng(4);
+  std::vector<Point2d> locations;
+  for (int i = 0; i < 600; ++i) locations.emplace_back(rng.Uniform(0, 30), rng.Uniform(0, 12));
+  FingerprintDatabase db(locations, 1);
+  ApTable aps;
+  aps.Add(MakeAp("A0", 0x10, true));
+  std::vector<int> regions;
+  std::vector<double> truth24, truth5;
+  for (std::size_t i = 0; i < locations.size(); ++i) {
+    const Point2d p = locations[i];
+    const int room = std::min(5, static_cast<int>(p.x() / 5));
+    regions.push_back(room);
+    const double c24 = -45 - 20 * std::log10(std::max(1.0, (p - Point2d(15, 6)).norm()));
+    const double c5 = c24 - (room % 2 == 0 ? 5.0 : 15.0);
+    truth24.push_back(c24);
+    truth5.push_back(c5);
+    if (!rng.Bernoulli(0.2)) db.Set(i, 0, Band::k2G4, c24 + rng.Normal(0, 2), Provenance::kMeasured);
+    if (!rng.Bernoulli(0.2)) db.Set(i, 0, Band::k5G, c5 + rng.Normal(0, 2), Provenance::kMeasured);
+  }
+  auto recover = [&](bool per_region, double* rmse) {
+    FingerprintDatabase copy = db;
+    LostRecoveryParams params;
+    params.cv_per_region = per_region;
+    const LostRecoveryReport report = RecoverLostSignals(copy, regions, aps, params);
+    double squared = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < locations.size(); ++i) {
+      for (const Band band : kBands) {
+        if (copy.provenance(i, 0, band) != Provenance::kRecoveredDualBand) continue;
+        const double e = copy.rssi_dbm(i, 0, band) - (band == Band::k2G4 ? truth24[i] : truth5[i]);
+        squared += e * e;
+        ++n;
+      }
+    }
+    EXPECT_GT(n, 100);
+    *rmse = std::sqrt(squared / n);
+    return report.aps[0].settings;
+  };
+  double per_region_rmse = 0, floor_rmse = 0;
+  const SvrSettings per_region = recover(true, &per_region_rmse);
+  const SvrSettings floor = recover(false, &floor_rmse);
+  EXPECT_EQ(per_region.gamma_per_m2, LostRecoveryParams{}.gamma_grid_per_m2.front());
+  EXPECT_GT(floor.gamma_per_m2, per_region.gamma_per_m2);
+  EXPECT_LT(per_region_rmse, floor_rmse);
+}
+
 TEST(LostRecovery, FixedSettingsAndRegionFallback) {
   Rng rng(3);
   Floor f = MakeFloor(rng);

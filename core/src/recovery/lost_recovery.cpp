@@ -40,26 +40,44 @@ bool Heard(const FingerprintDatabase& db, std::size_t location, std::size_t ap, 
   return db.provenance(location, ap, band) != Provenance::kLost && std::isfinite(db.rssi_dbm(location, ap, band));
 }
 
-// The settings with the lowest cross-validation RMSE on a strided subsample of the pairs.
-std::pair<SvrSettings, double> ChooseSettings(const std::vector<Point2d>& x, const std::vector<double>& d,
-                                              const LostRecoveryParams& params) {
-  std::vector<Point2d> sx;
-  std::vector<double> sd;
-  const std::size_t stride = (x.size() + static_cast<std::size_t>(params.max_cv_pairs) - 1) /
-                             static_cast<std::size_t>(params.max_cv_pairs);
-  for (std::size_t i = 0; i < x.size(); i += std::max<std::size_t>(1, stride)) {
-    sx.push_back(x[i]);
-    sd.push_back(d[i]);
+using Samples = std::pair<std::vector<Point2d>, std::vector<double>>;
+
+// The settings with the lowest cross-validation RMSE. The sets are cross-validated each on its own
+// (folds within a set, a model per set: the per-region models the settings are for) and their
+// squared errors pooled, on strided subsamples of at most max_cv_pairs pairs in all; a set too
+// small for the folds is left out.
+std::pair<SvrSettings, double> ChooseSettings(const std::vector<Samples>& sets, const LostRecoveryParams& params) {
+  std::size_t total = 0;
+  for (const Samples& set : sets) total += set.first.size();
+  const auto cap = static_cast<std::size_t>(params.max_cv_pairs);
+  const std::size_t stride = std::max<std::size_t>(1, (total + cap - 1) / cap);
+  std::vector<Samples> subsets;
+  for (const Samples& set : sets) {
+    Samples sub;
+    for (std::size_t i = 0; i < set.first.size(); i += stride) {
+      sub.first.push_back(set.first[i]);
+      sub.second.push_back(set.second[i]);
+    }
+    if (sub.first.size() >= static_cast<std::size_t>(params.folds) * 2) subsets.push_back(std::move(sub));
   }
+  SvrSettings best = params.fixed;
+  if (subsets.empty()) return {best, 0.0};
+  auto cv_rmse = [&](const SvrSettings& s) {
+    double squared = 0, count = 0;
+    for (const Samples& sub : subsets) {
+      const double rmse = CrossValidationRmse(sub.first, sub.second, s, params.folds, params.seed);
+      squared += rmse * rmse * static_cast<double>(sub.first.size());
+      count += static_cast<double>(sub.first.size());
+    }
+    return std::sqrt(squared / count);
+  };
   // A coordinate search over the grid: gamma at the starting C, then C at the best gamma, then
   // epsilon (5 of the 9 default combinations; the error surface is smooth in each).
-  SvrSettings best = params.fixed;
-  if (sx.size() < static_cast<std::size_t>(params.folds) * 2) return {best, 0.0};
   double best_rmse = std::numeric_limits<double>::infinity();
   std::set<std::tuple<double, double, double>> tried;
   auto try_settings = [&](const SvrSettings& s) {
     if (!tried.insert({s.c, s.gamma_per_m2, s.epsilon_db}).second) return;
-    const double rmse = CrossValidationRmse(sx, sd, s, params.folds, params.seed);
+    const double rmse = cv_rmse(s);
     if (rmse < best_rmse - 1e-12) {
       best_rmse = rmse;
       best = s;
@@ -154,7 +172,18 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
     if (ap.pairs < params.min_pairs) {
       ap.model = DifferenceModel::kFloorMedian;
     } else {
-      if (params.cross_validate) std::tie(ap.settings, ap.cv_rmse_db) = ChooseSettings(x, d, params);
+      if (params.cross_validate) {
+        // The settings are chosen for the models they will be used in: the regions' own, or the
+        // floor-wide one when no region has enough pairs for its own.
+        std::vector<Samples> sets;
+        if (params.cv_per_region) {
+          for (const auto& [region, samples] : by_region) {
+            if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) sets.push_back(samples);
+          }
+        }
+        if (sets.empty()) sets = {{x, d}};
+        std::tie(ap.settings, ap.cv_rmse_db) = ChooseSettings(sets, params);
+      }
       for (const auto& [region, samples] : by_region) {
         if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) {
           region_models.emplace(region, SvrModel::Train(samples.first, samples.second, ap.settings));

@@ -39,9 +39,9 @@ namespace auf::recovery {
 /// scikit-learn's normalize_y does to fixed hyperparameters, so it is the peer's rule: the spread
 /// shrinks as outliers go, and so does the noise they inflated. It costs nothing (a common factor
 /// on the kernel leaves the posterior mean as it is and scales the residuals). Measured on the
-/// peer's data (precision / recall): 300 scans, five seeds, 0.88 / 0.93 against kFixed's
-/// 0.94 / 0.87 (the peer 0.88 / 0.93); 1000 scans 0.885 / 0.996 (kFixed 0.941 / 0.977); 3000
-/// scans 0.908 / 0.997 (0.973 / 0.987); maps equal or up to 0.14 dB better. But a few large
+/// peer's data (precision / recall): 300 scans, five seeds, 0.88 / 0.95 against kFixed's
+/// 0.94 / 0.89 (the peer 0.88 / 0.93); 1000 scans 0.864 / 0.994 (kFixed 0.937 / 0.977); 3000
+/// scans 0.905 / 0.997 (0.970 / 0.988); maps within 0.01 dB, or up to 0.14 dB better. But a few large
 /// outliers in a small task shrink the spread far more than the noise they inflated, and the
 /// test then peels normal readings: 0.50 and 0.67 on the 128- and 200-scan test worlds, where
 /// kFixed keeps above 0.8; on the default scenario they differ by at most 0.03 (6F precision
