@@ -124,6 +124,8 @@ void DiscoverFloor(RunWriter& writer, Metrics& metrics, const Floor& floor, Rng 
   metrics.Set(prefix + ".pose_error_mean_m", result.pose_error_mean_m);
   metrics.Set(prefix + ".pose_error_max_m", result.pose_error_max_m);
   metrics.Set(prefix + ".odometry_error_final_m", result.odometry_error_final_m);
+  metrics.Set(prefix + ".odometry_scale", result.odometry_scale);
+  metrics.Set(prefix + ".graph_odometry_scale", result.graph_odometry_scale);
   metrics.Set(prefix + ".scans", result.scans_mapped);
   metrics.Set(prefix + ".matches_accepted", result.matches_accepted);
   metrics.Set(prefix + ".loop_closures", result.loop_closures);

@@ -81,6 +81,7 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
   state.counters["pose_error_mean_m"] = result.pose_error_mean_m;
   state.counters["complete"] = result.complete ? 1 : 0;
   state.counters["odometry_scale"] = result.odometry_scale;
+  state.counters["graph_odometry_scale"] = result.graph_odometry_scale;
   state.counters["calibration_stretches"] = result.calibration_stretches;
   // The pose graph against the map built online (before it).
   state.counters["online_wall_cell_accuracy"] = result.online_agreement.wall_cell_accuracy;

@@ -646,6 +646,14 @@ TEST(MapDiscovery, LearnsHowLongItsOdometryReads) {
   const DiscoveryResult learned = DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, rng);
   EXPECT_GT(learned.calibration_stretches, 0);
   EXPECT_NEAR(learned.odometry_scale, 1 / 1.05, 0.01);
+  // The pose graph estimates it once more from every match and closure; without that it keeps
+  // the learned one.
+  EXPECT_NEAR(learned.graph_odometry_scale, 1 / 1.05, 0.01);
+  EXPECT_NE(learned.graph_odometry_scale, learned.odometry_scale);
+  DiscoveryParams kept = params;
+  kept.loop_closure.odometry_scale_sigma = 0;
+  Rng same(11);
+  EXPECT_EQ(DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, kept, same).graph_odometry_scale, learned.odometry_scale);
   params.calibrate_odometry = false;
   Rng again(11);
   const DiscoveryResult fixed = DiscoverMap(truth, Pose2d{Point2d(2.0, 4.0), 0.0}, params, again);
@@ -670,6 +678,14 @@ TEST(MapDiscovery, RejectsAStartInAWallAndBadParams) {
   DiscoveryParams bad_solver;
   bad_solver.loop_closure.optimizer.initial_damping = 0;
   EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_solver, rng), ConfigError);
+  for (double bad_value : {-0.1, 1.5, std::nan("")}) {
+    DiscoveryParams bad_weak;
+    bad_weak.loop_closure.online_weak_fraction = bad_value;
+    EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_weak, rng), ConfigError);
+    DiscoveryParams bad_scale;
+    bad_scale.loop_closure.odometry_scale_sigma = bad_value < 0 ? bad_value : std::nan("");
+    EXPECT_THROW(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, bad_scale, rng), ConfigError);
+  }
   for (double bad_m : {-1.0, std::nan("")}) {
     DiscoveryParams bad_walls;
     bad_walls.unmatched_walls_after_m = bad_m;

@@ -167,6 +167,45 @@ TEST(PoseGraph, HeadingPriorsTakeOutAHeadingDriftThatNoClosureSees) {
   EXPECT_EQ(lone.poses()[1].position_m, Point2d(1, 0));
 }
 
+TEST(PoseGraph, AnEstimatedScaleTakesOutTheOdometrysLengthError) {
+  // A 40 m corridor, a pose every 0.5 m, odometry reading 1 % long with the lateral firmness of
+  // scan-matched steps, and four laser fixes along it (the end wall seen from the start: the
+  // relative pose of nodes 20, 40, 60 and 80 m / 4 from node 0, to 5 cm). As independent noise
+  // on 80 steps, the 1 % adds up to a length the chain holds to 4.5 cm, against 0.4 m of error:
+  // the fixes and the chain meet half-way. With the scale as a variable the chain is free to
+  // shrink as a whole: the scale comes out at 1 / 1.01 and every pose within 1 cm.
+  const int n = 81;
+  std::vector<Pose2d> truth;
+  for (int k = 0; k < n; ++k) truth.push_back(Pose2d{Point2d(0.5 * k, 0), 0});
+  auto solve = [&](bool estimate, double* scale) {
+    PoseGraph graph;
+    if (estimate) graph.EstimateScale(1.0, 0.02);
+    for (int k = 0; k < n; ++k) graph.AddNode(Pose2d{truth[static_cast<std::size_t>(k)].position_m * 1.01, 0});
+    for (int k = 1; k < n; ++k) {
+      PoseGraphEdge odometry{k - 1, k, Pose2d{Point2d(0.505, 0), 0}, Information(0.005, 0.001), 0};
+      odometry.scaled = true;
+      graph.AddEdge(odometry);
+    }
+    for (int k = 20; k < n; k += 20) graph.AddEdge({0, k, RelativePose(truth[0], truth[static_cast<std::size_t>(k)]), Information(0.05, 0.01), 0});
+    graph.Optimize();
+    *scale = graph.scale();
+    return MaxError(graph.poses(), truth);
+  };
+  double fixed_scale = 0, estimated_scale = 0;
+  const double fixed = solve(false, &fixed_scale), estimated = solve(true, &estimated_scale);
+  EXPECT_EQ(fixed_scale, 1.0);
+  EXPECT_GT(fixed, 0.1);
+  EXPECT_NEAR(estimated_scale, 1 / 1.01, 5e-4);
+  EXPECT_LT(estimated, 0.01);
+  // A scaled edge without an estimated scale is an ordinary edge; a bad prior is refused.
+  PoseGraph graph;
+  EXPECT_FALSE(graph.estimates_scale());
+  EXPECT_THROW(graph.EstimateScale(0.0, 0.01), InputError);
+  EXPECT_THROW(graph.EstimateScale(1.0, 0.0), InputError);
+  EXPECT_THROW(graph.EstimateScale(1.0, std::nan("")), InputError);
+  EXPECT_THROW(graph.EstimateScale(1.0, 0.01, -1.0), InputError);
+}
+
 TEST(PoseGraph, RejectsBadEdgesAndParams) {
   PoseGraph graph;
   graph.AddNode(Pose2d{});

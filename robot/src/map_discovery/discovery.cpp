@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Eigenvalues>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <queue>
@@ -30,6 +31,10 @@ void LoopClosureParams::Validate() const {
   require(search_radius_m >= 0, "search_radius_m", search_radius_m, "must be >= 0");
   require(min_travel_m >= 0, "min_travel_m", min_travel_m, "must be >= 0");
   require(every_scans >= 1, "every_scans", every_scans, "must be >= 1");
+  require(odometry_scale_sigma >= 0 && std::isfinite(odometry_scale_sigma), "odometry_scale_sigma", odometry_scale_sigma,
+          "must be finite and >= 0");
+  require(online_weak_fraction >= 0 && online_weak_fraction <= 1, "online_weak_fraction", online_weak_fraction,
+          "must be in [0, 1]");
   require(candidates_per_scan >= 0, "candidates_per_scan", candidates_per_scan, "must be >= 0");
   require(submap_scans >= 0, "submap_scans", submap_scans, "must be >= 0");
   require(search_xy_m >= 0 && search_xy_step_m > 0, "search_xy_m", search_xy_m, "must be >= 0 with a step > 0");
@@ -329,6 +334,7 @@ struct GraphRefinement {
   int closures = 0, closures_dropped = 0;
   double axes_rad = 0, axis_share = 0;
   int headings = 0;
+  double scale = 1;  // the graph's factor on the learned odometry scale
 };
 
 // The map-frame information of a match on (x, y, yaw) in the frame of the matched pose (the pose
@@ -337,6 +343,25 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
   Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
   j.topLeftCorner<2, 2>() << std::cos(yaw_rad), -std::sin(yaw_rad), std::sin(yaw_rad), std::cos(yaw_rad);
   return j.transpose() * information * j;
+}
+
+// `information` on (x, y, yaw) without what it says along the position direction its match
+// pins least, when that is below `weak_fraction` of the direction it pins most (the heading
+// free in both): Omega - Omega w w^T Omega / (w^T Omega w) for w that direction, which holds
+// no information along w and all of it across. (LoopClosureParams::online_weak_fraction.)
+Eigen::Matrix3d DropWeakDirection(const Eigen::Matrix3d& information, double weak_fraction) {
+  const double yaw = information(2, 2);
+  if (!(yaw > 0)) return information;
+  const Eigen::Matrix2d position =
+      information.topLeftCorner<2, 2>() - information.topRightCorner<2, 1>() * information.bottomLeftCorner<1, 2>() / yaw;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(position);
+  const double weak = eigen.eigenvalues()(0), strong = eigen.eigenvalues()(1);
+  if (!(strong > 0) || weak >= weak_fraction * strong) return information;
+  const Eigen::Vector3d w(eigen.eigenvectors()(0, 0), eigen.eigenvectors()(1, 0), 0.0);
+  const Eigen::Vector3d omega_w = information * w;
+  const double along = w.dot(omega_w);
+  if (!(along > 0)) return information;
+  return information - omega_w * omega_w.transpose() / along;
 }
 
 // The pose graph over the mapped scans (LoopClosureParams), built scan by scan from `start`:
@@ -383,6 +408,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     if (out.axis_share < hr.min_axis_share) headings.assign(scans.size(), HeadingMeasurement{});
   }
   PoseGraph graph;
+  if (lc.odometry_scale_sigma > 0) graph.EstimateScale(1.0, lc.odometry_scale_sigma);
   graph.AddNode(scans.front().online);
   std::vector<std::size_t> closure_edges;  // indices into graph.edges()
   ScanMatchParams closing = params.matching;
@@ -414,7 +440,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
                           s.moved_m * s.moved_m * var_yaw / 3 + 1e-6;
     // The new node starts where the online estimate puts it from the previous scan.
     graph.AddNode(ComposePoses(at(graph.poses(), k - 1), RelativePose(at(scans, k - 1).online, s.online)));
-    graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0});
+    graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0, true});
     if (const HeadingMeasurement& h = at(headings, k); h.valid) {
       graph.AddHeading({k, h.yaw_rad, 1 / h.variance_rad2, hr.huber});
       ++out.headings;
@@ -426,8 +452,10 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
       if (sources >= lc.max_sources_per_scan) break;
       if (source.source < 0 || source.source >= k || source.points < lc.min_source_points) continue;
       ++sources;
-      graph.AddEdge({source.source, k, RelativePose(at(scans, source.source).online, s.online),
-                     lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber});
+      PoseGraphEdge edge{source.source, k, RelativePose(at(scans, source.source).online, s.online),
+                         lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber};
+      if (lc.online_weak_fraction > 0) edge.information = DropWeakDirection(edge.information, lc.online_weak_fraction);
+      graph.AddEdge(edge);
     }
     if (k % lc.every_scans != 0) continue;
     const std::vector<Point2d> points =
@@ -492,6 +520,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
   out.closures = static_cast<int>(closure_edges.size()) - out.closures_dropped;
   if (out.closures_dropped > 0) {
     PoseGraph pruned;
+    if (graph.estimates_scale()) pruned.EstimateScale(graph.scale_prior(), graph.scale_sigma(), graph.scale());
     for (const Pose2d& p : graph.poses()) pruned.AddNode(p);
     for (std::size_t e = 0; e < graph.edges().size(); ++e) {
       if (!drop[e]) pruned.AddEdge(graph.edges()[e]);
@@ -501,6 +530,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     graph = std::move(pruned);
   }
   out.poses = graph.poses();
+  out.scale = graph.scale();
   return out;
 }
 
@@ -1015,6 +1045,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
     result.heading_axes_rad = refined.axes_rad;
     result.heading_axis_share = refined.axis_share;
     result.heading_measurements = refined.headings;
+    result.graph_odometry_scale = odometry_scale * refined.scale;
     // Every scan mapped once more, at its optimised pose.
     LogOddsGrid remapped(truth, params);
     pose_error_sum = 0;
@@ -1047,6 +1078,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   }
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
   result.odometry_scale = odometry_scale;
+  if (!(refine && mapped.size() > 1)) result.graph_odometry_scale = odometry_scale;
   result.match_correction_mean_m = result.matches_accepted ? correction_sum_m / result.matches_accepted : 0.0;
   return result;
 }

@@ -67,6 +67,18 @@ void PoseGraph::AddHeading(const PoseGraphHeading& heading) {
   headings_.push_back(heading);
 }
 
+void PoseGraph::EstimateScale(double prior, double sigma, std::optional<double> start) {
+  const double from = start.value_or(prior);
+  if (!std::isfinite(prior) || !std::isfinite(sigma) || !std::isfinite(from) || prior <= 0 || sigma <= 0 || from <= 0) {
+    throw InputError("<pose graph>", 0, "scale prior",
+                     "= " + std::to_string(prior) + " +- " + std::to_string(sigma) + " from " + std::to_string(from) +
+                         ": all must be finite and > 0");
+  }
+  scale_prior_ = prior;
+  scale_sigma_ = sigma;
+  scale_ = from;
+}
+
 namespace {
 
 // Error and Jacobians of an edge (Grisetti et al. 2010, eq. 30-31, the yaw wrapped).
@@ -96,6 +108,20 @@ Linearised Linearise(const Pose2d& xi, const Pose2d& xj, const Pose2d& z) {
   return out;
 }
 
+// The edge's measurement at odometry scale `scale`.
+Pose2d Measured(const PoseGraphEdge& edge, double scale) {
+  if (!edge.scaled) return edge.measured;
+  return {edge.measured.position_m * scale, edge.measured.yaw_rad};
+}
+
+// d error / d scale of a scaled edge: the translation's part, -Rz^T t (Rz from the yaw, which
+// the scale leaves alone).
+Eigen::Vector3d ScaleJacobian(const PoseGraphEdge& edge) {
+  const double cz = std::cos(edge.measured.yaw_rad), sz = std::sin(edge.measured.yaw_rad);
+  const Eigen::Vector2d& t = edge.measured.position_m;
+  return {-(cz * t.x() + sz * t.y()), -(-sz * t.x() + cz * t.y()), 0.0};
+}
+
 // A heading prior's error at `poses`.
 double HeadingError(const std::vector<Pose2d>& poses, const PoseGraphHeading& heading) {
   return WrapAngle(poses[static_cast<std::size_t>(heading.node)].yaw_rad - heading.yaw_rad);
@@ -115,17 +141,19 @@ double RobustCost(double s, double huber, double* weight) {
 }  // namespace
 
 Eigen::Vector3d PoseGraph::Error(const PoseGraphEdge& edge) const {
-  return Linearise(poses_[static_cast<std::size_t>(edge.from)], poses_[static_cast<std::size_t>(edge.to)], edge.measured)
+  return Linearise(poses_[static_cast<std::size_t>(edge.from)], poses_[static_cast<std::size_t>(edge.to)],
+                   Measured(edge, scale_))
       .error;
 }
 
-double PoseGraph::CostAt(const std::vector<Pose2d>& poses) const {
+double PoseGraph::CostAt(const std::vector<Pose2d>& poses, double scale) const {
   double cost = 0;
   for (const PoseGraphEdge& e : edges_) {
     const Eigen::Vector3d error =
-        Linearise(poses[static_cast<std::size_t>(e.from)], poses[static_cast<std::size_t>(e.to)], e.measured).error;
+        Linearise(poses[static_cast<std::size_t>(e.from)], poses[static_cast<std::size_t>(e.to)], Measured(e, scale)).error;
     cost += RobustCost(error.dot(e.information * error), e.huber, nullptr);
   }
+  if (estimates_scale()) cost += 0.5 * std::pow((scale - scale_prior_) / scale_sigma_, 2);
   for (const PoseGraphHeading& h : headings_) {
     const double error = HeadingError(poses, h);
     cost += RobustCost(error * error * h.information, h.huber, nullptr);
@@ -133,7 +161,7 @@ double PoseGraph::CostAt(const std::vector<Pose2d>& poses) const {
   return cost;
 }
 
-double PoseGraph::Cost() const { return CostAt(poses_); }
+double PoseGraph::Cost() const { return CostAt(poses_, scale_); }
 
 PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
   params.Validate();
@@ -144,8 +172,10 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
     summary.converged = true;
     return summary;
   }
-  // Node 0 is the gauge: its variables are left out, node k > 0 owns rows 3 (k - 1) ...
-  const int size = 3 * (n - 1);
+  // Node 0 is the gauge: its variables are left out, node k > 0 owns rows 3 (k - 1) ...; the
+  // scale, when estimated, the last row.
+  const int scale_row = 3 * (n - 1);
+  const int size = scale_row + (estimates_scale() ? 1 : 0);
   auto offset = [](int node) { return 3 * (node - 1); };
   Eigen::SparseMatrix<double> h(size, size);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
@@ -158,8 +188,8 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
     triplets.clear();
     Eigen::VectorXd b = Eigen::VectorXd::Zero(size);
     for (const PoseGraphEdge& e : edges_) {
-      const Linearised l =
-          Linearise(poses_[static_cast<std::size_t>(e.from)], poses_[static_cast<std::size_t>(e.to)], e.measured);
+      const Linearised l = Linearise(poses_[static_cast<std::size_t>(e.from)], poses_[static_cast<std::size_t>(e.to)],
+                                     Measured(e, scale_));
       double weight = 1;
       RobustCost(l.error.dot(e.information * l.error), e.huber, &weight);
       const Eigen::Matrix3d omega = weight * e.information;
@@ -176,6 +206,24 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
           }
         }
       }
+      if (!e.scaled || !estimates_scale()) continue;
+      const Eigen::Vector3d js = ScaleJacobian(e);
+      const Eigen::Vector3d omega_js = omega * js;
+      b(scale_row) += omega_js.dot(l.error);
+      triplets.emplace_back(scale_row, scale_row, js.dot(omega_js));
+      for (int p = 0; p < 2; ++p) {
+        if (nodes[p] == 0) continue;
+        const Eigen::Vector3d cross = jacobians[p]->transpose() * omega_js;
+        for (int r = 0; r < 3; ++r) {
+          triplets.emplace_back(offset(nodes[p]) + r, scale_row, cross(r));
+          triplets.emplace_back(scale_row, offset(nodes[p]) + r, cross(r));
+        }
+      }
+    }
+    if (estimates_scale()) {
+      const double information = 1 / (scale_sigma_ * scale_sigma_);
+      b(scale_row) += information * (scale_ - scale_prior_);
+      triplets.emplace_back(scale_row, scale_row, information);
     }
     for (const PoseGraphHeading& heading : headings_) {
       if (heading.node == 0) continue;  // the gauge
@@ -213,10 +261,16 @@ PoseGraphSummary PoseGraph::Optimize(const PoseGraphParams& params) {
         trial[static_cast<std::size_t>(k)].position_m += step.segment<2>(offset(k));
         trial[static_cast<std::size_t>(k)].yaw_rad = WrapAngle(trial[static_cast<std::size_t>(k)].yaw_rad + step(offset(k) + 2));
       }
-      const double trial_cost = CostAt(trial);
+      const double trial_scale = estimates_scale() ? scale_ + step(scale_row) : scale_;
+      if (!(trial_scale > 0)) {  // a step through zero: a damped step is shorter
+        lambda *= 10;
+        continue;
+      }
+      const double trial_cost = CostAt(trial, trial_scale);
       if (trial_cost <= cost) {
         const double fall = cost - trial_cost;
         poses_ = std::move(trial);
+        scale_ = trial_scale;
         improved = true;
         lambda = std::max(lambda / 10, 1e-12);
         const bool small = fall <= params.relative_tolerance * std::max(cost, 1e-300);

@@ -96,6 +96,22 @@ struct LoopClosureParams {
   /// After a first solve, closures farther than this from the solution (Mahalanobis distance)
   /// are dropped and the graph is solved again.
   double closure_gate = 5.0;
+  /// The graph also estimates the odometry's scale (PoseGraph::EstimateScale) around the learned
+  /// calibration (DiscoveryParams::calibrate_odometry), with this prior standard deviation
+  /// (dimensionless; 0 = the learned scale is taken as exact). Default floors, 3F seeds 1-4:
+  /// 0.98963-0.99030 against the truth of 1 / 1.01 = 0.99010, where the calibration learned
+  /// 0.99077-0.99345. On its own it leaves the maps as they were (walls within 0.2 %): the
+  /// online edges held the along-track geometry (online_weak_fraction).
+  double odometry_scale_sigma = 0.01;
+  /// An online edge's value along a direction its match barely pins (down a bare corridor) is
+  /// not the laser's: it is where the online match's odometry prior put the scan, at the scale
+  /// learned so far (1.0 at first, 1 % long), while its information there is the laser's alone,
+  /// the prior counted twice. Its position information along the weaker direction is dropped
+  /// when below this share of the stronger's (DropWeakDirection); 0 keeps it all. There the
+  /// odometry (at the graph's scale) and the loop closures, pinned in every direction, hold the
+  /// path. 3F seed 8 of the pipeline's derivation had its map 0.22 % long along x, 12.7 cm at
+  /// the far end (walls 88.7 %).
+  double online_weak_fraction = 0.5;
   PoseGraphParams optimizer;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
@@ -240,6 +256,9 @@ struct DiscoveryResult {
   double odometry_error_final_m = 0;    ///< Odometry alone, at the end.
   double odometry_scale = 1;            ///< Learned odometry translation scale (DiscoveryParams::calibrate_odometry).
   int calibration_stretches = 0;        ///< Stretches it was learned from.
+  /// The odometry scale the pose graph settled on (LoopClosureParams::odometry_scale_sigma): the
+  /// learned scale times the graph's factor; the learned scale when the graph does not estimate it.
+  double graph_odometry_scale = 1;
   /// Mean position correction of the accepted matches (kWallSegments): how far the odometry's
   /// prediction was off, scan to scan.
   double match_correction_mean_m = 0;

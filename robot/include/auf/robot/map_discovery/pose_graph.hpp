@@ -7,8 +7,15 @@
 /// may be robust (Huber on the Mahalanobis distance), so that a false loop closure pulls with a
 /// bounded force. Heading priors are unary: an absolute measurement of one node's heading (a wall
 /// along a known axis of the building). The first node is held fixed (the gauge).
+///
+/// Optionally the graph also estimates one odometry scale s: the translations of the edges marked
+/// `scaled` (wheel odometry) are measured as s times their recorded value, s with a Gaussian
+/// prior. A wheel radius error is one systematic factor on every step; as independent noise per
+/// edge it would be averaged away over a long drive, and the graph would hold the whole path to
+/// a length that no scan match can pull back.
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "auf/core/types/geometry.hpp"
@@ -27,6 +34,9 @@ struct PoseGraphEdge {
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
   /// Huber threshold on the Mahalanobis distance sqrt(e^T Omega e); 0: quadratic.
   double huber = 0;
+  /// The measured translation is the graph's odometry scale times `measured.position_m`
+  /// (PoseGraph::EstimateScale; without it the scale is 1).
+  bool scaled = false;
 };
 
 /// An absolute measurement of a node's heading; the error is the wrapped difference.
@@ -59,6 +69,14 @@ class PoseGraph {
   void AddEdge(const PoseGraphEdge& edge);
   /// \throws InputError for a missing node or a non-finite or negative value.
   void AddHeading(const PoseGraphHeading& heading);
+  /// Estimates the scale of the `scaled` edges as a variable, with prior mean `prior` and standard
+  /// deviation `sigma` (both dimensionless), starting at `start` (the prior when not given).
+  /// \throws InputError unless all are finite and > 0.
+  void EstimateScale(double prior, double sigma, std::optional<double> start = std::nullopt);
+  bool estimates_scale() const { return scale_sigma_ > 0; }
+  double scale() const { return scale_; }  ///< The scale of the `scaled` edges (1 unless estimated).
+  double scale_prior() const { return scale_prior_; }
+  double scale_sigma() const { return scale_sigma_; }  ///< 0: the scale is not estimated.
   PoseGraphSummary Optimize(const PoseGraphParams& params = {});
   double Cost() const;
   const std::vector<Pose2d>& poses() const { return poses_; }
@@ -68,8 +86,9 @@ class PoseGraph {
   Eigen::Vector3d Error(const PoseGraphEdge& edge) const;
 
  private:
-  double CostAt(const std::vector<Pose2d>& poses) const;
+  double CostAt(const std::vector<Pose2d>& poses, double scale) const;
   std::vector<Pose2d> poses_;
+  double scale_ = 1, scale_prior_ = 1, scale_sigma_ = 0;
   std::vector<PoseGraphEdge> edges_;
   std::vector<PoseGraphHeading> headings_;
 };
