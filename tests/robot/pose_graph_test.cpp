@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "auf/core/error.hpp"
 #include "auf/core/rng.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
@@ -204,6 +206,27 @@ TEST(PoseGraph, AnEstimatedScaleTakesOutTheOdometrysLengthError) {
   EXPECT_THROW(graph.EstimateScale(1.0, 0.0), InputError);
   EXPECT_THROW(graph.EstimateScale(1.0, std::nan("")), InputError);
   EXPECT_THROW(graph.EstimateScale(1.0, 0.01, -1.0), InputError);
+}
+
+TEST(PoseGraph, DropsTheWeakDirectionOfAMatchAlongACorridor) {
+  // A match in a corridor at 30 degrees: firm across it (1 cm), weak along it (10 cm), and firm
+  // in heading. With the weak direction dropped nothing is said along the corridor, the rest
+  // stays as it was; with the directions closer than the fraction, nothing changes.
+  const double a = 30 * M_PI / 180;
+  Eigen::Matrix2d r;
+  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  info.topLeftCorner<2, 2>() = r * Eigen::Vector2d(1 / 0.01, 1 / 1e-4).asDiagonal() * r.transpose();
+  info(2, 2) = 1e4;
+  info(0, 2) = info(2, 0) = 5.0;  // a little coupling of position and heading
+  const Eigen::Matrix3d dropped = DropWeakPositionDirection(info, 0.5);
+  const Eigen::Vector3d along(std::cos(a), std::sin(a), 0), across(-std::sin(a), std::cos(a), 0);
+  EXPECT_NEAR(along.dot(dropped * along), 0.0, 1e-9);
+  EXPECT_NEAR(across.dot(dropped * across), across.dot(info * across), 0.01 * across.dot(info * across));
+  EXPECT_NEAR(dropped(2, 2), info(2, 2), 0.01 * info(2, 2));
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(dropped).eigenvalues().minCoeff(), -1e-9);
+  EXPECT_EQ(DropWeakPositionDirection(info, 0.005), info);  // 1/100 is not below 1/200
+  EXPECT_EQ(DropWeakPositionDirection(info, 0.0), info);
 }
 
 TEST(PoseGraph, RejectsBadEdgesAndParams) {

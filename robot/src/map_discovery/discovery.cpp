@@ -8,7 +8,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Eigenvalues>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <queue>
@@ -345,24 +344,6 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
   return j.transpose() * information * j;
 }
 
-// `information` on (x, y, yaw) without what it says along the position direction its match
-// pins least, when that is below `weak_fraction` of the direction it pins most (the heading
-// free in both): Omega - Omega w w^T Omega / (w^T Omega w) for w that direction, which holds
-// no information along w and all of it across. (LoopClosureParams::online_weak_fraction.)
-Eigen::Matrix3d DropWeakDirection(const Eigen::Matrix3d& information, double weak_fraction) {
-  const double yaw = information(2, 2);
-  if (!(yaw > 0)) return information;
-  const Eigen::Matrix2d position =
-      information.topLeftCorner<2, 2>() - information.topRightCorner<2, 1>() * information.bottomLeftCorner<1, 2>() / yaw;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(position);
-  const double weak = eigen.eigenvalues()(0), strong = eigen.eigenvalues()(1);
-  if (!(strong > 0) || weak >= weak_fraction * strong) return information;
-  const Eigen::Vector3d w(eigen.eigenvectors()(0, 0), eigen.eigenvectors()(1, 0), 0.0);
-  const Eigen::Vector3d omega_w = information * w;
-  const double along = w.dot(omega_w);
-  if (!(along > 0)) return information;
-  return information - omega_w * omega_w.transpose() / along;
-}
 
 // The pose graph over the mapped scans (LoopClosureParams), built scan by scan from `start`:
 // each new scan is placed by its match to the one before (or its odometry), looks for closures
@@ -454,7 +435,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
       ++sources;
       PoseGraphEdge edge{source.source, k, RelativePose(at(scans, source.source).online, s.online),
                          lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber};
-      if (lc.online_weak_fraction > 0) edge.information = DropWeakDirection(edge.information, lc.online_weak_fraction);
+      if (lc.online_weak_fraction > 0) edge.information = DropWeakPositionDirection(edge.information, lc.online_weak_fraction);
       graph.AddEdge(edge);
     }
     if (k % lc.every_scans != 0) continue;

@@ -1,5 +1,6 @@
 #include "auf/robot/map_discovery/pose_graph.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <cmath>
@@ -20,6 +21,22 @@ Pose2d RelativePose(const Pose2d& a, const Pose2d& b) {
   const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
   const Point2d d = b.position_m - a.position_m;
   return {Point2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y()), WrapAngle(b.yaw_rad - a.yaw_rad)};
+}
+
+Eigen::Matrix3d DropWeakPositionDirection(const Eigen::Matrix3d& information, double weak_fraction) {
+  const double yaw = information(2, 2);
+  if (!(yaw > 0)) return information;
+  // The position's information with the heading marginalised out.
+  const Eigen::Matrix2d position =
+      information.topLeftCorner<2, 2>() - information.topRightCorner<2, 1>() * information.bottomLeftCorner<1, 2>() / yaw;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(position);
+  const double weak = eigen.eigenvalues()(0), strong = eigen.eigenvalues()(1);
+  if (!(strong > 0) || weak >= weak_fraction * strong) return information;
+  const Eigen::Vector3d w(eigen.eigenvectors()(0, 0), eigen.eigenvectors()(1, 0), 0.0);
+  const Eigen::Vector3d omega_w = information * w;
+  const double along = w.dot(omega_w);
+  if (!(along > 0)) return information;
+  return information - omega_w * omega_w.transpose() / along;
 }
 
 void PoseGraphParams::Validate() const {

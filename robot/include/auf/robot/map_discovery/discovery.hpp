@@ -109,8 +109,10 @@ struct LoopClosureParams {
   /// the prior counted twice. Its position information along the weaker direction is dropped
   /// when below this share of the stronger's (DropWeakDirection); 0 keeps it all. There the
   /// odometry (at the graph's scale) and the loop closures, pinned in every direction, hold the
-  /// path. 3F seed 8 of the pipeline's derivation had its map 0.22 % long along x, 12.7 cm at
-  /// the far end (walls 88.7 %).
+  /// path. Default floors, exploration seeds 1-6, walls right before -> after (with the scale
+  /// variable): 3F 98.6 -> 98.8 % (worst run 96.1 -> 97.5 %), 6F 98.0 -> 98.6 % (95.1 -> 96.9 %);
+  /// seeds 7-10 on 3F 91.4 / 94.2 / 99.5 / 66.5 -> 93.0 / 93.2 / 99.3 / 97.5 %; the default run
+  /// 3F 95.9 -> 97.1 %, 6F 94.0 -> 95.6 %. A fraction of 0.1 gave 6F of the default run 94.9 %.
   double online_weak_fraction = 0.5;
   PoseGraphParams optimizer;
   void Validate() const;             ///< Throws ConfigError naming the field.

@@ -26,6 +26,12 @@ namespace auf::robot {
 Pose2d RelativePose(const Pose2d& a, const Pose2d& b);
 Pose2d ComposePoses(const Pose2d& a, const Pose2d& b);
 
+/// `information` on (x, y, yaw) without what it says along the position direction it pins least,
+/// when that direction's information (the heading free) is below `weak_fraction` of the
+/// strongest's: Omega - Omega w w^T Omega / (w^T Omega w) for w that direction, which holds no
+/// information along w and all the rest. Otherwise, or for fraction 0, `information` unchanged.
+Eigen::Matrix3d DropWeakPositionDirection(const Eigen::Matrix3d& information, double weak_fraction);
+
 struct PoseGraphEdge {
   int from = 0, to = 0;
   Pose2d measured;                 ///< The pose of `to` in the frame of `from`.
