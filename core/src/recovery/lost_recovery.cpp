@@ -157,7 +157,7 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
     // Pairs, overall and per region.
     std::vector<Point2d> x;
     std::vector<double> d;
-    std::map<int, std::pair<std::vector<Point2d>, std::vector<double>>> by_region;
+    std::map<int, Samples> by_region;
     for (std::size_t i = 0; i < n; ++i) {
       if (!Heard(db, i, a, Band::k2G4) || !Heard(db, i, a, Band::k5G)) continue;
       const double diff = db.rssi_dbm(i, a, Band::k2G4) - db.rssi_dbm(i, a, Band::k5G);
@@ -169,6 +169,9 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
     ap.pairs = static_cast<int>(x.size());
     std::optional<SvrModel> floor_model;
     std::map<int, SvrModel> region_models;
+    auto has_own_model = [&](const Samples& samples) {
+      return samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs);
+    };
     if (ap.pairs < params.min_pairs) {
       ap.model = DifferenceModel::kFloorMedian;
     } else {
@@ -178,14 +181,14 @@ LostRecoveryReport RecoverLostSignals(FingerprintDatabase& db, const std::vector
         std::vector<Samples> sets;
         if (params.cv_per_region) {
           for (const auto& [region, samples] : by_region) {
-            if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) sets.push_back(samples);
+            if (has_own_model(samples)) sets.push_back(samples);
           }
         }
         if (sets.empty()) sets = {{x, d}};
         std::tie(ap.settings, ap.cv_rmse_db) = ChooseSettings(sets, params);
       }
       for (const auto& [region, samples] : by_region) {
-        if (samples.first.size() >= static_cast<std::size_t>(params.min_region_pairs)) {
+        if (has_own_model(samples)) {
           region_models.emplace(region, SvrModel::Train(samples.first, samples.second, ap.settings));
         }
       }

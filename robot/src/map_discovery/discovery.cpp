@@ -344,7 +344,6 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
   return j.transpose() * information * j;
 }
 
-
 // The pose graph over the mapped scans (LoopClosureParams), built scan by scan from `start`:
 // each new scan is placed by its match to the one before (or its odometry), looks for closures
 // around that estimate, and the graph is solved whenever a closure disagrees with it, so that the
@@ -421,7 +420,9 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
                           s.moved_m * s.moved_m * var_yaw / 3 + 1e-6;
     // The new node starts where the online estimate puts it from the previous scan.
     graph.AddNode(ComposePoses(at(graph.poses(), k - 1), RelativePose(at(scans, k - 1).online, s.online)));
-    graph.AddEdge({k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0, true});
+    PoseGraphEdge wheels{k - 1, k, odometry, Eigen::Vector3d(1 / var_xy, 1 / var_xy, 1 / var_yaw).asDiagonal(), 0.0};
+    wheels.scaled = true;  // the graph's odometry scale applies (LoopClosureParams::odometry_scale_sigma)
+    graph.AddEdge(wheels);
     if (const HeadingMeasurement& h = at(headings, k); h.valid) {
       graph.AddHeading({k, h.yaw_rad, 1 / h.variance_rad2, hr.huber});
       ++out.headings;
@@ -1019,6 +1020,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   result.online_map = result.map;
   result.agreement = result.online_agreement = CompareMaps(result.map, truth);
   result.online_pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
+  result.graph_odometry_scale = odometry_scale;  // unless the graph estimates it
   if (refine && mapped.size() > 1) {
     const GraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
     result.loop_closures = refined.closures;
@@ -1059,7 +1061,6 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   }
   result.odometry_error_final_m = (odometry.position_m - true_pose.position_m).norm();
   result.odometry_scale = odometry_scale;
-  if (!(refine && mapped.size() > 1)) result.graph_odometry_scale = odometry_scale;
   result.match_correction_mean_m = result.matches_accepted ? correction_sum_m / result.matches_accepted : 0.0;
   return result;
 }
