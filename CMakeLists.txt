@@ -14,6 +14,7 @@ option(AUF_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 option(AUF_WERROR "Treat compiler warnings as errors" OFF)
 option(AUF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUF_FUZZ "Build the parsers' libFuzzer targets (clang; see tests/fuzz/README.md)" OFF)
+option(AUF_NATIVE "Build the GP's kernel loops for this machine's CPU (-march=native)" ON)
 
 # ---- Dependencies: found once, here; used as imported targets ----------------------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -16,6 +16,7 @@ auf_set_warnings(auf_core_types)
 # auf_core: survey processing, I/O, run store (later: recovery, GP maps, localization).
 add_library(auf_core
   src/gp/gaussian_process.cpp
+  src/gp/kernel_loops.cpp
   src/gp/lapack.cpp
   src/localization/fingerprint_localizer.cpp
   src/localization/particle_filter.cpp
@@ -54,3 +55,15 @@ target_link_libraries(auf_core
   PRIVATE yaml-cpp SQLite::SQLite3 OpenSSL::Crypto opencv_core opencv_imgcodecs
           auf_libsvm auf_lbfgspp Threads::Threads LAPACK::LAPACK)
 auf_set_warnings(auf_core)
+if(AUF_NATIVE)
+  # The GP's exp loops for this machine's vector unit (see src/gp/kernel_loops.hpp: only plain
+  # arrays cross into this file, so its Eigen alignment never meets the baseline build's).
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native AUF_COMPILER_HAS_MARCH_NATIVE)
+  if(AUF_COMPILER_HAS_MARCH_NATIVE)
+    # GCC 12 warns inside its own avx512fintrin.h on Eigen's AVX-512 packets (the _mm512_undefined
+    # operands of the masked intrinsics; GCC PR 105593): a false positive, off for this file.
+    set_source_files_properties(src/gp/kernel_loops.cpp PROPERTIES COMPILE_OPTIONS
+                                "-march=native;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
+  endif()
+endif()

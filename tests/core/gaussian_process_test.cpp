@@ -192,6 +192,29 @@ TEST(GaussianProcess, CompositeLikelihoodRecoversTheHyperparameters) {
 
 // Grid points take the separable kernel (one exp per distinct coordinate); single points the
 // direct one. Both give the same posterior.
+// The kernel's exp loops may be built for the machine's vector unit (AUF_NATIVE); their results
+// must not depend on where an array lies in memory, and must agree with std::exp.
+TEST(GaussianProcess, KernelIsExactAndIndependentOfMemoryPlacement) {
+  Rng rng(12);
+  std::vector<Point2d> x;
+  for (int i = 0; i < 37; ++i) x.emplace_back(rng.Uniform(0, 10), rng.Uniform(0, 10));  // 37: partial blocks
+  const Hyperparameters h{4.0, 2.5, 1.5};
+  const Eigen::MatrixXd reference = KernelMatrix(x, h);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double expected = 16.0 * std::exp(-(x[i] - x[j]).squaredNorm() / (2 * 2.5 * 2.5)) + (i == j ? 2.25 : 0.0);
+      EXPECT_NEAR(reference(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)), expected, 1e-13 * expected);
+    }
+  }
+  // Shift the heap between calls so that the matrices start at other offsets of a cache line.
+  std::vector<std::vector<double>> ballast;
+  for (int k = 1; k <= 9; ++k) {
+    ballast.emplace_back(static_cast<std::size_t>(k) * 3 + 1, 1.0);
+    const Eigen::MatrixXd again = KernelMatrix(x, h);
+    EXPECT_TRUE((again.array() == reference.array()).all()) << "after " << k << " ballast blocks";
+  }
+}
+
 TEST(GaussianProcess, GridPredictionsAgreeWithSinglePoints) {
   Rng rng(9);
   const Sample s = DrawFromGp(150, 12, Hyperparameters{6.0, 2.5, 1.5}, -60, rng);

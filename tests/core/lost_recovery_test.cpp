@@ -59,14 +59,21 @@ Floor MakeFloor(Rng& rng) {
   return f;
 }
 
+// n samples at uniform random places on a 20 x 10 m floor: f(x) plus Gaussian noise.
+template <typename F>
+void SmoothSamples(std::uint64_t seed, int n, double noise_sigma, const F& f, std::vector<Point2d>& x,
+                   std::vector<double>& y) {
+  Rng rng(seed);
+  for (int i = 0; i < n; ++i) {
+    x.emplace_back(rng.Uniform(0, 20), rng.Uniform(0, 10));
+    y.push_back(f(x.back()) + rng.Normal(0, noise_sigma));
+  }
+}
+
 TEST(Svr, FitsASmoothFunctionAndCrossValidates) {
-  Rng rng(1);
   std::vector<Point2d> x;
   std::vector<double> y;
-  for (int i = 0; i < 200; ++i) {
-    x.emplace_back(rng.Uniform(0, 20), rng.Uniform(0, 10));
-    y.push_back(5 + 2 * std::sin(x.back().x() / 3) + rng.Normal(0, 0.5));
-  }
+  SmoothSamples(1, 200, 0.5, [](const Point2d& p) { return 5 + 2 * std::sin(p.x() / 3); }, x, y);
   const SvrModel model = SvrModel::Train(x, y, SvrSettings{});
   EXPECT_GT(model.support_vectors(), 0u);
   EXPECT_NEAR(model.Predict(Point2d(4.71, 5)), 5 + 2 * std::sin(4.71 / 3), 0.6);
@@ -77,6 +84,24 @@ TEST(Svr, FitsASmoothFunctionAndCrossValidates) {
   EXPECT_THROW(SvrModel::Train({}, {}, SvrSettings{}), InputError);
   SvrSettings bad;
   bad.c = -1;
+  EXPECT_THROW(SvrModel::Train(x, y, bad), ConfigError);
+}
+
+TEST(Svr, PrecomputedKernelGivesLibsvmsOwnModel) {
+  std::vector<Point2d> x;
+  std::vector<double> y;
+  SmoothSamples(4, 150, 1.0, [](const Point2d& p) { return 8 + 3 * std::cos(p.y() / 2); }, x, y);
+  SvrSettings own;
+  own.max_precomputed_samples = 0;  // libsvm's RBF kernel
+  SvrSettings precomputed;
+  ASSERT_GE(precomputed.max_precomputed_samples, 150);
+  const SvrModel a = SvrModel::Train(x, y, own), b = SvrModel::Train(x, y, precomputed);
+  EXPECT_EQ(a.support_vectors(), b.support_vectors());
+  for (double px = 0.5; px < 20; px += 1.7) {
+    for (double py = 0.5; py < 10; py += 1.3) EXPECT_NEAR(a.Predict({px, py}), b.Predict({px, py}), 1e-6);
+  }
+  SvrSettings bad;
+  bad.max_precomputed_samples = -1;
   EXPECT_THROW(SvrModel::Train(x, y, bad), ConfigError);
 }
 

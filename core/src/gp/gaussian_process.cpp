@@ -13,6 +13,7 @@
 #include <string>
 
 #include "auf/core/error.hpp"
+#include "gp/kernel_loops.hpp"
 #include "gp/lapack.hpp"
 
 namespace auf::gp {
@@ -108,10 +109,8 @@ class LikelihoodWorkspace {
   bool Evaluate(const Eigen::Vector3d& log_hyper, bool with_gradient, Terms& t) {
     const auto n = r_.size();
     const double sf2 = std::exp(2 * log_hyper(0)), l2 = std::exp(2 * log_hyper(1)), sn2 = std::exp(2 * log_hyper(2));
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const auto d2 = d2_.col(j).tail(n - j).array();
-      k_.col(j).tail(n - j) = (sf2 * (-0.5 / l2 * d2).exp()).matrix();  // Kf
-      a_.col(j).tail(n - j) = (k_.col(j).tail(n - j).array() * d2 / l2).matrix();  // A = Kf o D2 / l^2
+    for (Eigen::Index j = 0; j < n; ++j) {  // Kf, and A = Kf o D2 / l^2
+      detail::SeKernelFromSquares(&d2_(j, j), n - j, sf2, 0.5 / l2, 1.0 / l2, &k_(j, j), &a_(j, j));
     }
     k_.diagonal().array() += sn2;
     if (!detail::CholeskyInPlace(k_)) return false;
@@ -126,7 +125,7 @@ class LikelihoodWorkspace {
       t.alpha2 = alpha_.squaredNorm();
       // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product.
       t.half_pa = 0;
-      for (Eigen::Index j = 0; j + 1 < n; ++j) t.half_pa += k_.col(j).tail(n - j - 1).dot(a_.col(j).tail(n - j - 1));
+      for (Eigen::Index j = 0; j + 1 < n; ++j) t.half_pa += detail::Dot(&k_(j + 1, j), &a_(j + 1, j), n - j - 1);
       t.aaa = alpha_.dot(a_.selfadjointView<Eigen::Lower>() * alpha_);
     }
     return true;
@@ -517,7 +516,7 @@ MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, 
 namespace {
 
 // sf2 exp(-|a_i - b_j|^2 inv_2l2) for rows i of `a` and columns j of `b`, a column at a time
-// with Eigen's vectorised exp; `lower_only` fills only i >= j (for a symmetric kernel). When the
+// through the vectorised kernel loops; `lower_only` fills only i >= j (for a symmetric kernel). When the
 // columns lie on few distinct x and y values (grid points), the kernel is separable,
 // exp(-dx^2 c) exp(-dy^2 c), and only one exp per row and distinct coordinate is taken (a
 // 25 x 12 grid: 37 instead of 300 per row).
@@ -544,10 +543,10 @@ Eigen::MatrixXd SeKernel(const std::vector<Point2d>& a, const std::vector<Point2
     if (static_cast<Eigen::Index>(xs.size() + ys.size()) * 2 <= m) {
       Eigen::MatrixXd ex(n, static_cast<Eigen::Index>(xs.size())), ey(n, static_cast<Eigen::Index>(ys.size()));
       for (std::size_t c = 0; c < xs.size(); ++c) {
-        ex.col(static_cast<Eigen::Index>(c)) = (sf2 * (-inv_2l2 * (ax - xs[c]).square()).exp()).matrix();
+        detail::SeKernel1d(ax.data(), n, xs[c], sf2, inv_2l2, ex.col(static_cast<Eigen::Index>(c)).data());
       }
       for (std::size_t c = 0; c < ys.size(); ++c) {
-        ey.col(static_cast<Eigen::Index>(c)) = (-inv_2l2 * (ay - ys[c]).square()).exp().matrix();
+        detail::SeKernel1d(ay.data(), n, ys[c], 1.0, inv_2l2, ey.col(static_cast<Eigen::Index>(c)).data());
       }
       for (Eigen::Index j = 0; j < m; ++j) {
         const Point2d& bj = b[static_cast<std::size_t>(j)];
@@ -562,9 +561,7 @@ Eigen::MatrixXd SeKernel(const std::vector<Point2d>& a, const std::vector<Point2
     const Point2d& bj = b[static_cast<std::size_t>(j)];
     const Eigen::Index from = lower_only ? j : 0;
     const Eigen::Index len = n - from;
-    k.col(j).segment(from, len) =
-        (sf2 * (-inv_2l2 * ((ax.segment(from, len) - bj.x()).square() + (ay.segment(from, len) - bj.y()).square())).exp())
-            .matrix();
+    detail::SeKernelToPoint(ax.data() + from, ay.data() + from, len, bj.x(), bj.y(), sf2, inv_2l2, &k(from, j));
   }
   return k;
 }

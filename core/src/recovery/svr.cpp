@@ -10,6 +10,7 @@
 
 #include "auf/core/error.hpp"
 #include "auf/core/rng.hpp"
+#include "gp/kernel_loops.hpp"
 
 namespace auf::recovery {
 
@@ -21,6 +22,10 @@ void SvrSettings::Validate() const {
   require(gamma_per_m2 > 0, "gamma_per_m2", gamma_per_m2);
   require(epsilon_db > 0, "epsilon_db", epsilon_db);
   require(tolerance_db > 0, "tolerance_db", tolerance_db);
+  if (max_precomputed_samples < 0) {
+    throw ConfigError("SvrSettings.max_precomputed_samples = " + std::to_string(max_precomputed_samples) +
+                      ": must be >= 0");
+  }
 }
 
 namespace {
@@ -38,20 +43,39 @@ SvrModel SvrModel::Train(const std::vector<Point2d>& x_m, const std::vector<doub
   }
   static std::once_flag quiet;
   std::call_once(quiet, [] { svm_set_print_string_function(&Quiet); });
-  // libsvm's sparse rows: (1, x), (2, y), (-1 terminator).
-  std::vector<svm_node> nodes(3 * x_m.size());
-  std::vector<svm_node*> rows(x_m.size());
-  std::vector<double> targets(y);
-  for (std::size_t i = 0; i < x_m.size(); ++i) {
-    nodes[3 * i] = {1, x_m[i].x()};
-    nodes[3 * i + 1] = {2, x_m[i].y()};
-    nodes[3 * i + 2] = {-1, 0.0};
-    rows[i] = &nodes[3 * i];
+  const std::size_t n = x_m.size();
+  std::vector<double> xs(n), ys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    xs[i] = x_m[i].x();
+    ys[i] = x_m[i].y();
   }
-  svm_problem problem{static_cast<int>(x_m.size()), targets.data(), rows.data()};
+  // Precomputed (settings.max_precomputed_samples), row i is (0, i + 1), then (j + 1, K(x_i, x_j))
+  // for every j, then the terminator; else libsvm's sparse rows (1, x), (2, y), terminator.
+  const bool precomputed = n <= static_cast<std::size_t>(settings.max_precomputed_samples);
+  const std::size_t width = precomputed ? n + 2 : 3;
+  std::vector<svm_node> nodes(width * n);
+  std::vector<svm_node*> rows(n);
+  std::vector<double> targets(y);
+  std::vector<double> kernel_row(precomputed ? n : 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    svm_node* row = &nodes[width * i];
+    rows[i] = row;
+    if (precomputed) {
+      gp::detail::SeKernelToPoint(xs.data(), ys.data(), static_cast<std::ptrdiff_t>(n), xs[i], ys[i], 1.0,
+                                  settings.gamma_per_m2, kernel_row.data());
+      row[0] = {0, static_cast<double>(i + 1)};
+      for (std::size_t j = 0; j < n; ++j) row[j + 1] = {static_cast<int>(j + 1), kernel_row[j]};
+      row[n + 1] = {-1, 0.0};
+    } else {
+      row[0] = {1, xs[i]};
+      row[1] = {2, ys[i]};
+      row[2] = {-1, 0.0};
+    }
+  }
+  svm_problem problem{static_cast<int>(n), targets.data(), rows.data()};
   svm_parameter param{};
   param.svm_type = EPSILON_SVR;
-  param.kernel_type = RBF;
+  param.kernel_type = precomputed ? PRECOMPUTED : RBF;
   param.gamma = settings.gamma_per_m2;
   param.cache_size = 64;
   param.eps = settings.tolerance_db;
@@ -67,7 +91,11 @@ SvrModel SvrModel::Train(const std::vector<Point2d>& x_m, const std::vector<doub
   out.settings_ = settings;
   out.rho_ = model->rho[0];
   for (int i = 0; i < model->l; ++i) {
-    out.support_.emplace_back(model->SV[i][0].value, model->SV[i][1].value);
+    // A precomputed model's support vector is its sample's 1-based index.
+    const Point2d at = precomputed ? x_m[static_cast<std::size_t>(model->SV[i][0].value) - 1]
+                                   : Point2d(model->SV[i][0].value, model->SV[i][1].value);
+    out.support_x_.push_back(at.x());
+    out.support_y_.push_back(at.y());
     out.coefficient_.push_back(model->sv_coef[0][i]);
   }
   svm_free_and_destroy_model(&model);
@@ -75,11 +103,12 @@ SvrModel SvrModel::Train(const std::vector<Point2d>& x_m, const std::vector<doub
 }
 
 double SvrModel::Predict(const Point2d& x) const {
-  double f = -rho_;
-  for (std::size_t i = 0; i < support_.size(); ++i) {
-    f += coefficient_[i] * std::exp(-settings_.gamma_per_m2 * (support_[i] - x).squaredNorm());
-  }
-  return f;
+  const auto m = static_cast<std::ptrdiff_t>(coefficient_.size());
+  thread_local std::vector<double> kernel;
+  kernel.resize(coefficient_.size());
+  gp::detail::SeKernelToPoint(support_x_.data(), support_y_.data(), m, x.x(), x.y(), 1.0, settings_.gamma_per_m2,
+                              kernel.data());
+  return gp::detail::Dot(coefficient_.data(), kernel.data(), m) - rho_;
 }
 
 double CrossValidationRmse(const std::vector<Point2d>& x_m, const std::vector<double>& y, const SvrSettings& settings,

@@ -20,6 +20,12 @@ struct SvrSettings {
   /// stopping at 0.05 dB leaves the predictions the same to a few hundredths of a dB (peer
   /// data, 1000 scans: lost RMSE 2.549 dB both, the SVR stage 25 % faster).
   double tolerance_db = 0.05;
+  /// Up to this many samples libsvm is handed the kernel matrix (its PRECOMPUTED kernel),
+  /// computed with a vectorised exp; libsvm's own RBF kernel takes a scalar exp per entry, a
+  /// fifth of the SVR stage on the peer's data at 1000 scans. Beyond it (0: always) libsvm
+  /// computes the kernel itself: the matrix costs 16 bytes an entry (23 MB at 1200). Both give
+  /// the same model to rounding.
+  int max_precomputed_samples = 1200;
   void Validate() const;         ///< Throws ConfigError naming the field.
 };
 
@@ -28,12 +34,12 @@ class SvrModel {
   /// Trains on (x_i, y_i). \throws InputError for sizes that differ, no data or a non-finite value.
   static SvrModel Train(const std::vector<Point2d>& x_m, const std::vector<double>& y, const SvrSettings& settings);
   double Predict(const Point2d& x) const;
-  std::size_t support_vectors() const { return support_.size(); }
+  std::size_t support_vectors() const { return coefficient_.size(); }
   const SvrSettings& settings() const { return settings_; }
 
  private:
   SvrSettings settings_;
-  std::vector<Point2d> support_;
+  std::vector<double> support_x_, support_y_;  // the support vectors' coordinates
   std::vector<double> coefficient_;
   double rho_ = 0;
 };
