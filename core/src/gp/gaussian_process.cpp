@@ -123,10 +123,14 @@ class LikelihoodWorkspace {
       detail::InverseLowerFromCholesky(k_);
       t.trace = k_.diagonal().sum();
       t.alpha2 = alpha_.squaredNorm();
-      // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product.
+      // A's diagonal is zero: tr(P A) is twice the strict lower triangles' dot product, and
+      // alpha^T A alpha twice the strict lower triangle's sum of alpha_i A_ij alpha_j.
       t.half_pa = 0;
-      for (Eigen::Index j = 0; j + 1 < n; ++j) t.half_pa += detail::Dot(&k_(j + 1, j), &a_(j + 1, j), n - j - 1);
-      t.aaa = alpha_.dot(a_.selfadjointView<Eigen::Lower>() * alpha_);
+      t.aaa = 0;
+      for (Eigen::Index j = 0; j + 1 < n; ++j) {
+        t.half_pa += detail::Dot(&k_(j + 1, j), &a_(j + 1, j), n - j - 1);
+        t.aaa += 2 * alpha_(j) * detail::Dot(&a_(j + 1, j), &alpha_(j + 1), n - j - 1);
+      }
     }
     return true;
   }
@@ -552,7 +556,7 @@ Eigen::MatrixXd SeKernel(const std::vector<Point2d>& a, const std::vector<Point2
         const Point2d& bj = b[static_cast<std::size_t>(j)];
         const auto cx = std::lower_bound(xs.begin(), xs.end(), bj.x()) - xs.begin();
         const auto cy = std::lower_bound(ys.begin(), ys.end(), bj.y()) - ys.begin();
-        k.col(j) = (ex.col(cx).array() * ey.col(cy).array()).matrix();
+        detail::Multiply(ex.col(cx).data(), ey.col(cy).data(), n, k.col(j).data());
       }
       return k;
     }
@@ -585,7 +589,10 @@ void GaussianProcess::Predict(const std::vector<Point2d>& x, Eigen::VectorXd& me
   mean_db = Ks.transpose() * alpha_;
   for (Eigen::Index j = 0; j < m; ++j) mean_db(j) += MeanAt(x[static_cast<std::size_t>(j)]);
   detail::SolveLowerInPlace(factor_, Ks);  // V = L^-1 k*
-  variance_db2 = (sf2 - Ks.colwise().squaredNorm().transpose().array()).max(0.0).matrix();
+  variance_db2.resize(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    variance_db2(j) = std::max(0.0, sf2 - detail::Dot(Ks.col(j).data(), Ks.col(j).data(), Ks.rows()));
+  }
   if (reading_variance_db2) {
     *reading_variance_db2 = variance_db2.array() + hyper_.noise_sigma_db * hyper_.noise_sigma_db;
   }

@@ -76,4 +76,10 @@ double Dot(const double* a, const double* b, std::ptrdiff_t len) {
   return total;
 }
 
+void Multiply(const double* a, const double* b, std::ptrdiff_t len, double* out) {
+  std::ptrdiff_t i = 0;
+  for (; i + kBlock <= len; i += kBlock) BlockMap(out + i) = ConstBlockMap(a + i) * ConstBlockMap(b + i);
+  for (; i < len; ++i) out[i] = a[i] * b[i];
+}
+
 }  // namespace auf::gp::detail

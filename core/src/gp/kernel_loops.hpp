@@ -26,4 +26,7 @@ void SeKernel1d(const double* v, std::ptrdiff_t len, double p, double scale, dou
 /// The sum of a[i] b[i] for i < len.
 double Dot(const double* a, const double* b, std::ptrdiff_t len);
 
+/// out[i] = a[i] b[i] for i < len.
+void Multiply(const double* a, const double* b, std::ptrdiff_t len, double* out);
+
 }  // namespace auf::gp::detail

@@ -213,6 +213,19 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   out.final_fit = hyper;
   out.final_fit.signal_sigma_db *= scale;
   out.final_fit.noise_sigma_db *= scale;
+  // The noise the kept readings show: their in-sample residuals e_i = sigma_n^2 alpha_i have the
+  // model variance sigma_n^4 P_ii, so the mean of alpha_i^2 / P_ii is their variance in units of
+  // the model's (a common kernel scale cancels).
+  double standardised = 0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (!kept[i] || !(inverse.Diagonal(k) > 0)) continue;
+    standardised += alpha(k) * alpha(k) / inverse.Diagonal(k);
+    ++counted;
+  }
+  out.inlier_noise_sigma_db =
+      counted > 0 ? hyper.noise_sigma_db * std::sqrt(standardised / static_cast<double>(counted)) : hyper.noise_sigma_db;
   // The final posterior's mean at the removed readings (the same at any common kernel scale).
   const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper.length_scale_m * hyper.length_scale_m);

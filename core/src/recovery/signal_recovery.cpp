@@ -178,7 +178,12 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
         model = gp::GaussianProcess::WithHyperparameters(x, values, d->final_fit, fit);
       } else {
         if (d) {
+          // (b)'s length scale, and the noise its kept readings show: the map's readings have the
+          // abnormal ones replaced, and (b)'s noise had taken them in (peer data, 1000 scans: the
+          // optimum's noise ratio lies 0.55 below (b)'s in log, 0.03 below this; 5.6 -> 5.0
+          // evaluations per map fit, the map stage 6 % faster, maps equal to 0.001 dB).
           fit.initial = d->final_fit;
+          if (d->inlier_noise_sigma_db > 0) fit.initial->noise_sigma_db = d->inlier_noise_sigma_db;
           fit.restarts = 0;
         }
         fit.max_fit_points = params.map_max_fit_points;

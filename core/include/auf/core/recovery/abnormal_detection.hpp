@@ -77,6 +77,11 @@ struct AbnormalDetection {
   std::vector<double> predicted_db;      ///< The final GP's mean at each abnormal reading.
   std::vector<double> residuals;         ///< |r| of each removal when it was removed.
   gp::Hyperparameters first_fit, final_fit;
+  /// sigma_n rescaled to the readings kept: sigma_n sqrt(mean of alpha_i^2 / P_ii over them), the
+  /// variance of their in-sample residuals (sigma_n^2 alpha_i) against the model's (sigma_n^4 P_ii).
+  /// Where the first fit's noise took in the outliers, this is the noise without them: the map's
+  /// ML-II starts there (SignalRecoveryParams).
+  double inlier_noise_sigma_db = 0;
   int fits = 0;                          ///< Hyperparameter optimisations run.
   bool cap_hit = false;                  ///< Stopped by max_remove_fraction.
   bool tested = false;                   ///< False: fewer than min_readings.
