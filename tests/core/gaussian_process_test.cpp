@@ -262,6 +262,29 @@ TEST(GaussianProcess, FitRecoversTheHyperparametersOfItsOwnSamples) {
   EXPECT_EQ(GaussianProcess::Fit(s.x, s.y, FitParams{}).hyperparameters().length_scale_m, h.length_scale_m);
 }
 
+// A warm start's short first step (FitParams::warm_start_step) reaches the optimum a cold start
+// finds, from a start off by the spread seen between detection and map fits.
+TEST(GaussianProcess, WarmStartWithAShortFirstStepFindsTheSameOptimum) {
+  Rng rng(5);
+  const Sample s = DrawFromGp(200, 20, Hyperparameters{5.0, 2.5, 1.5}, -65, rng);
+  FitParams cold;
+  cold.restarts = 0;
+  const HyperparameterFit reference = FitHyperparameters(s.x, s.y, cold);
+  const Hyperparameters& h = reference.hyperparameters;
+  for (const double step : {1.0, 0.2}) {
+    FitParams warm = cold;
+    warm.initial = Hyperparameters{h.signal_sigma_db, h.length_scale_m * 1.25, h.noise_sigma_db * 0.8};
+    warm.warm_start_step = step;
+    const HyperparameterFit fit = FitHyperparameters(s.x, s.y, warm);
+    EXPECT_NEAR(fit.hyperparameters.length_scale_m, h.length_scale_m, 0.03 * h.length_scale_m) << step;
+    EXPECT_NEAR(fit.hyperparameters.noise_sigma_db, h.noise_sigma_db, 0.03 * h.noise_sigma_db) << step;
+    EXPECT_NEAR(fit.summary.log_marginal_likelihood, reference.summary.log_marginal_likelihood, 0.1) << step;
+  }
+  FitParams bad;
+  bad.warm_start_step = 0;
+  EXPECT_THROW(FitHyperparameters(s.x, s.y, bad), ConfigError);
+}
+
 TEST(GaussianProcess, VarianceIsSmallNearReadingsAndThePriorFarAway) {
   const std::vector<Point2d> x{{0, 0}, {1, 0}, {0, 1}, {1, 1}};
   const Eigen::VectorXd y = Eigen::Vector4d(-50, -52, -54, -56);

@@ -33,6 +33,7 @@ void FitParams::Validate() const {
   require(max_fit_points == 0 || max_fit_points >= 8, "max_fit_points", max_fit_points, "must be 0 (all) or >= 8");
   require(gradient_tolerance > 0, "gradient_tolerance", gradient_tolerance, "must be > 0");
   require(relative_tolerance >= 0 && relative_tolerance < 1, "relative_tolerance", relative_tolerance, "must be in [0, 1)");
+  require(warm_start_step > 0 && warm_start_step <= 10, "warm_start_step", warm_start_step, "must be in (0, 10]");
   if (initial) {
     require(initial->signal_sigma_db > 0 && initial->length_scale_m > 0 && initial->noise_sigma_db > 0,
             "initial.noise_sigma_db", initial->noise_sigma_db, "initial hyperparameters must all be > 0");
@@ -241,9 +242,17 @@ class Objective {
   double last_signal_sigma_ = 0;
 };
 
+// The profile objective over psi = phi / step: L-BFGS-B's first line search tries a unit step
+// along the normalised gradient, which is then `step` log units of phi. (A common scale of all
+// coordinates changes nothing else: the quasi-Newton updates rescale themselves.)
 struct ProfiledObjective {
   Objective& objective;
-  double operator()(const Eigen::VectorXd& phi, Eigen::VectorXd& gradient) { return objective.Profiled(phi, gradient); }
+  double step = 1.0;
+  double operator()(const Eigen::VectorXd& psi, Eigen::VectorXd& gradient) {
+    const double value = objective.Profiled(psi * step, gradient);
+    gradient *= step;
+    return value;
+  }
 };
 
 }  // namespace
@@ -452,8 +461,11 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
         const Eigen::VectorXd phi_min = Eigen::Vector2d(lower(1), lower(2) - upper(0));
         const Eigen::VectorXd phi_max = Eigen::Vector2d(upper(1), upper(2) - lower(0));
         Eigen::VectorXd phi = Eigen::Vector2d(theta(1), theta(2) - theta(0)).cwiseMax(phi_min).cwiseMin(phi_max);
-        ProfiledObjective profiled{objective};
-        run(profiled, phi, phi_min, phi_max);
+        const double step = params.initial ? params.warm_start_step : 1.0;
+        ProfiledObjective profiled{objective, step};
+        Eigen::VectorXd psi = phi / step;
+        run(profiled, psi, Eigen::VectorXd(phi_min / step), Eigen::VectorXd(phi_max / step));
+        phi = psi * step;
         const double log_sf = std::log(objective.SignalSigmaAt(phi));
         const Eigen::Vector3d full(log_sf, phi(0), phi(1) + log_sf);
         // (NaN compares false: an unfactorisable end point goes to the full search.)

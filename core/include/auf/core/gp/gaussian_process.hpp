@@ -48,6 +48,12 @@ struct FitParams {
   double noise_sigma_min_db = 0.3, noise_sigma_max_db = 15.0;
   /// Start here instead of the data-driven start (a warm start from an earlier fit).
   std::optional<Hyperparameters> initial;
+  /// From `initial`, the first line search's trial step in log units (of l and sigma_n /
+  /// sigma_f; from the data-driven start it is LBFGSpp's 1). A warm start's optimum is
+  /// near: on the peer's data at 1000 scans the map fits' optima lay 0.19 (log l) and 0.11 (log
+  /// noise ratio) from their starts (sd), and a unit step overshot into a longer line search:
+  /// 5.0 evaluations per fit at 1, 4.2 at 0.2 (4.4 at 0.3, 4.1 at 0.1), maps equal to 0.001 dB.
+  double warm_start_step = 0.2;
   /// Extra starts beyond the data-driven one (length scale 1/3 and 3 times, noise 1/2 and 2
   /// times the first start's, in turn); the best likelihood wins.
   int restarts = 2;
