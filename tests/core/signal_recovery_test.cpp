@@ -242,6 +242,42 @@ TEST(SignalRecovery, BorderCellsEnterTheMapButNotItsHyperparameters) {
   EXPECT_GT(near, 0);
 }
 
+// A region with more readings than map_tile_readings computes its posterior in tiles, each from
+// the readings within 3 length scales: the map is the whole posterior's to rounding.
+TEST(SignalRecovery, ALargeRegionsTiledMapIsTheWholePosterior) {
+  Rng rng(9);
+  std::vector<Point2d> scans;
+  for (int k = 0; k < 600; ++k) {
+    for (int lane = 0; lane < 2; ++lane) scans.emplace_back(0.05 + 0.1 * k, 0.5 + lane);  // a 60 m corridor
+  }
+  FingerprintDatabase db(scans, 1);
+  ApTable aps;
+  AccessPoint ap;
+  ap.name = "AP";
+  ap.bssid[0] = Bssid(0x100);
+  aps.Add(ap);
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const Point2d& p = scans[i];
+    const double clean = -40 - 20 * std::log10(std::max(1.0, (p - Point2d(30, 1)).norm())) + 3 * std::sin(p.x() / 2);
+    db.Set(i, 0, Band::k2G4, std::round(clean + rng.Normal(0, 2)), Provenance::kMeasured);
+  }
+  std::vector<Point2d> grid;
+  for (double x = 0.4; x < 60; x += 0.8) grid.emplace_back(x, 1.0);
+  const std::vector<int> region_of_location(scans.size(), 0), region_of_grid(grid.size(), 0);
+  SignalRecoveryParams whole, tiled;
+  whole.map_tile_readings = 0;
+  tiled.map_tile_readings = 200;
+  const FingerprintMap a = FitFingerprintMap(db, region_of_location, aps, grid, region_of_grid, whole, {});
+  const FingerprintMap b = FitFingerprintMap(db, region_of_location, aps, grid, region_of_grid, tiled, {});
+  EXPECT_NE(a.mean_dbm, b.mean_dbm);  // the tiles were used
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    EXPECT_NEAR(a.mean(g, 0, Band::k2G4), b.mean(g, 0, Band::k2G4), 0.02) << g;
+    EXPECT_NEAR(a.variance(g, 0, Band::k2G4), b.variance(g, 0, Band::k2G4), 0.01 * a.variance(g, 0, Band::k2G4)) << g;
+  }
+  tiled.map_tile_readings = 10;
+  EXPECT_THROW(FitFingerprintMap(db, region_of_location, aps, grid, region_of_grid, tiled, {}), ConfigError);
+}
+
 TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {
   Rng rng(4);
   World w = MakeWorld(rng, false);

@@ -281,6 +281,15 @@ GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, E
                                                      const Hyperparameters& hyper, const FitParams& params) {
   params.Validate();
   CheckInputs(x_m, y_db);
+  const MeanModel mean = FitMean(x_m, y_db, params);
+  return WithHyperparameters(std::move(x_m), std::move(y_db), hyper, mean, params);
+}
+
+GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
+                                                     const Hyperparameters& hyper, const MeanModel& mean,
+                                                     const FitParams& params) {
+  params.Validate();
+  CheckInputs(x_m, y_db);
   if (!(hyper.signal_sigma_db > 0 && hyper.length_scale_m > 0 && hyper.noise_sigma_db >= 0) ||
       !std::isfinite(hyper.signal_sigma_db + hyper.length_scale_m + hyper.noise_sigma_db)) {
     throw ConfigError("gp::Hyperparameters: sigma_f and l must be > 0 and sigma_n >= 0, all finite");
@@ -288,7 +297,7 @@ GaussianProcess GaussianProcess::WithHyperparameters(std::vector<Point2d> x_m, E
   GaussianProcess gp;
   gp.x_ = std::move(x_m);
   gp.y_ = std::move(y_db);
-  gp.mean_ = FitMean(gp.x_, gp.y_, params);
+  gp.mean_ = mean;
   const auto n = gp.y_.size();
   gp.residual_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) gp.residual_(i) = gp.y_(i) - gp.MeanAt(gp.x_[static_cast<std::size_t>(i)]);

@@ -25,6 +25,8 @@ void SignalRecoveryParams::Validate() const {
   require(border_margin_m >= 0, "border_margin_m", border_margin_m, "must be >= 0");
   require(map_weak_spacing_m >= 0, "map_weak_spacing_m", map_weak_spacing_m, "must be >= 0");
   require(min_map_readings >= 2, "min_map_readings", min_map_readings, "must be >= 2");
+  require(map_tile_readings == 0 || map_tile_readings >= 50, "map_tile_readings", map_tile_readings,
+          "must be 0 (never) or >= 50");
   require(threads >= 1 && threads <= 64, "threads", threads, "must be in [1, 64]");
 }
 
@@ -90,6 +92,74 @@ std::vector<TaskKey> Tasks(const std::vector<int>& region_of_location, const std
     }
   }
   return tasks;
+}
+
+// The map's posterior at `points` from the readings (x, y) under `hyper`: in one piece, or, for
+// more than params.map_tile_readings readings, in spatially compact tiles of the points, each
+// from the readings within max(border margin, 3 l) of its points (their kernel weight beyond is
+// under exp(-4.5) = 1 %) under the mean function fitted on all of them.
+void PredictMap(const std::vector<Point2d>& x, const Eigen::VectorXd& y, const gp::Hyperparameters& hyper,
+                const gp::FitParams& fit, const std::vector<Point2d>& points, const SignalRecoveryParams& params,
+                Eigen::VectorXd& mean, Eigen::VectorXd& reading) {
+  Eigen::VectorXd variance;
+  const std::size_t n = x.size();
+  const auto tile_readings = static_cast<std::size_t>(params.map_tile_readings);
+  if (tile_readings == 0 || n <= tile_readings || points.size() < 2) {
+    gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading);
+    return;
+  }
+  const std::size_t tiles = (n + tile_readings - 1) / tile_readings;
+  const std::size_t per_tile = (points.size() + tiles - 1) / tiles;
+  const double reach_m = std::max(params.border_margin_m, 3 * hyper.length_scale_m);
+  // Each tile's readings; the tiles only where they cost less than the whole (a long length
+  // scale reaches over most of a region from every tile).
+  const std::vector<std::vector<std::size_t>> tile_of =
+      gp::CompositeBlockIndices(points, per_tile, gp::CompositeBlocks::kSpatial);
+  std::vector<std::vector<std::size_t>> readings_of(tile_of.size());
+  auto cost = [](double readings, double targets) { return readings * readings * (readings / 3 + targets); };
+  double tiled_cost = 0;
+  for (std::size_t t = 0; t < tile_of.size(); ++t) {
+    std::vector<Point2d> tile_points;
+    for (const std::size_t k : tile_of[t]) tile_points.push_back(points[k]);
+    const PointBuckets buckets(tile_points, reach_m);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (buckets.Nearest(x[i], reach_m) >= 0) readings_of[t].push_back(i);
+    }
+    tiled_cost += cost(static_cast<double>(readings_of[t].size()), static_cast<double>(tile_of[t].size()));
+  }
+  if (tiled_cost >= 0.5 * cost(static_cast<double>(n), static_cast<double>(points.size()))) {
+    gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading);
+    return;
+  }
+  const gp::MeanModel mean_model = gp::FitMean(x, y, fit);
+  mean.resize(static_cast<Eigen::Index>(points.size()));
+  reading.resize(static_cast<Eigen::Index>(points.size()));
+  for (std::size_t t = 0; t < tile_of.size(); ++t) {
+    const std::vector<std::size_t>& tile = tile_of[t];
+    std::vector<Point2d> tile_points, tile_x;
+    std::vector<double> tile_y;
+    for (const std::size_t k : tile) tile_points.push_back(points[k]);
+    for (const std::size_t i : readings_of[t]) {
+      tile_x.push_back(x[i]);
+      tile_y.push_back(y(static_cast<Eigen::Index>(i)));
+    }
+    Eigen::VectorXd tile_mean, tile_reading;
+    if (tile_x.size() < 2) {  // no reading within reach: the prior
+      tile_mean.resize(static_cast<Eigen::Index>(tile.size()));
+      for (std::size_t k = 0; k < tile.size(); ++k) tile_mean(static_cast<Eigen::Index>(k)) = mean_model.At(tile_points[k]);
+      tile_reading = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(tile.size()),
+                                               hyper.signal_sigma_db * hyper.signal_sigma_db +
+                                                   hyper.noise_sigma_db * hyper.noise_sigma_db);
+    } else {
+      const Eigen::Map<const Eigen::VectorXd> values(tile_y.data(), static_cast<Eigen::Index>(tile_y.size()));
+      gp::GaussianProcess::WithHyperparameters(tile_x, values, hyper, mean_model, fit)
+          .Predict(tile_points, tile_mean, variance, &tile_reading);
+    }
+    for (std::size_t k = 0; k < tile.size(); ++k) {
+      mean(static_cast<Eigen::Index>(tile[k])) = tile_mean(static_cast<Eigen::Index>(k));
+      reading(static_cast<Eigen::Index>(tile[k])) = tile_reading(static_cast<Eigen::Index>(k));
+    }
+  }
 }
 
 bool Usable(const FingerprintDatabase& db, std::size_t i, std::size_t ap, Band band, double weak_dbm) {
@@ -173,9 +243,9 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
       const auto warm_it = warm.find({key.region, key.ap, BandIndex(key.band)});
       const AbnormalDetection* d = warm_it != warm.end() && warm_it->second->tested ? warm_it->second : nullptr;
       gp::FitParams fit = params.abnormal.fit;
-      std::optional<gp::GaussianProcess> model;
+      gp::Hyperparameters hyper;
       if (d && !params.map_reoptimise) {
-        model = gp::GaussianProcess::WithHyperparameters(x, values, d->final_fit, fit);
+        hyper = d->final_fit;
       } else {
         if (d) {
           // (b)'s length scale, and the noise its kept readings show: the map's readings have the
@@ -189,13 +259,14 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
         fit.max_fit_points = params.map_max_fit_points;
         // ML-II on the region's own cells (all of them when too few); the posterior on all.
         const bool own_only = static_cast<int>(own_y.size()) >= params.min_map_readings;
-        const gp::HyperparameterFit hyper = gp::FitHyperparameters(
-            own_only ? own_x : x,
-            own_only ? Eigen::Map<const Eigen::VectorXd>(own_y.data(), static_cast<Eigen::Index>(own_y.size())) : values,
-            fit);
-        model = gp::GaussianProcess::WithHyperparameters(x, values, hyper.hyperparameters, fit);
+        hyper = gp::FitHyperparameters(
+                    own_only ? own_x : x,
+                    own_only ? Eigen::Map<const Eigen::VectorXd>(own_y.data(), static_cast<Eigen::Index>(own_y.size()))
+                             : values,
+                    fit)
+                    .hyperparameters;
       }
-      model->Predict(points, mean, variance, &reading);
+      PredictMap(x, values, hyper, fit, points, params, mean, reading);
     }
     for (std::size_t k = 0; k < points.size(); ++k) {
       const std::size_t at = map.Offset(grid_it->second[k], ap, key.band);

@@ -148,6 +148,11 @@ class GaussianProcess {
   /// The same with given hyperparameters (no optimisation).
   static GaussianProcess WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
                                              const Hyperparameters& hyper, const FitParams& params);
+  /// The same with a given mean function too (a local posterior on part of a fit's readings,
+  /// under the mean fitted on all of them).
+  static GaussianProcess WithHyperparameters(std::vector<Point2d> x_m, Eigen::VectorXd y_db,
+                                             const Hyperparameters& hyper, const MeanModel& mean,
+                                             const FitParams& params);
 
   Prediction Predict(const Point2d& x) const;
   /// Batch prediction: means and latent variances (and reading variances when asked).

@@ -66,6 +66,12 @@ struct SignalRecoveryParams {
   /// 2 800 scans, map time 29 s -> 240 s). 0 = all.
   double map_weak_spacing_m = 1.6;
   int min_map_readings = 8;      ///< Fewer: the cells' mean and variance + 4 dB^2 (none: -100 dBm, 25 dB^2).
+  /// A task with more readings than this (0 = never) computes its map's posterior in tiles:
+  /// spatially compact groups of its grid points, ceil(readings / map_tile_readings) of them,
+  /// each from the readings within max(border_margin_m, 3 l) of its points, under the task's
+  /// hyperparameters and mean function. A region's posterior costs n^3 / 3 + n^2 m in one piece;
+  /// the 3F ring corridor of the default scenario is one region of 2 800 scans.
+  int map_tile_readings = 800;
   int threads = 1;
   void Validate() const;
 };
