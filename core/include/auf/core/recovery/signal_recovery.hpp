@@ -69,9 +69,10 @@ struct SignalRecoveryParams {
   /// A task with more readings than this (0 = never) computes its map's posterior in tiles:
   /// spatially compact groups of its grid points, ceil(readings / map_tile_readings) of them,
   /// each from the readings within max(border_margin_m, 3 l) of its points, under the task's
-  /// hyperparameters and mean function. A region's posterior costs n^3 / 3 + n^2 m in one piece;
-  /// the 3F ring corridor of the default scenario is one region of 2 800 scans.
-  int map_tile_readings = 800;
+  /// hyperparameters and mean function, where that costs less than half the whole (n^3 / 3 + n^2 m
+  /// for n readings and m grid points). The default scenario's 3F ring corridor is one region of
+  /// 2 800 scans: map time per floor 70 s whole, 41 s at 800, 30 s at 400, maps equal to 0.001 dB.
+  int map_tile_readings = 400;
   int threads = 1;
   void Validate() const;
 };
