@@ -192,6 +192,22 @@ TEST(AbnormalDetection, CleanDataKeepsAlmostEverything) {
   EXPECT_LE(d.abnormal.size(), 8u);
 }
 
+// The first fit's noise takes in the outliers; the noise the kept readings show
+// (inlier_noise_sigma_db, the map fit's warm start) is the readings' own 2 dB.
+TEST(AbnormalDetection, InlierNoiseIsTheNoiseWithoutTheOutliers) {
+  Rng rng(8);
+  const Readings r = Simulate(300, 0.06, rng);
+  const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
+  RecordProperty("noise", std::to_string(d.first_fit.noise_sigma_db) + " -> " + std::to_string(d.inlier_noise_sigma_db));
+  EXPECT_GT(d.first_fit.noise_sigma_db, 3.0);
+  EXPECT_NEAR(d.inlier_noise_sigma_db, 2.0, 0.4);
+  // Clean readings: the two agree.
+  Rng clean_rng(9);
+  const Readings c = Simulate(300, 0.0, clean_rng);
+  const AbnormalDetection e = DetectAbnormal(c.x, c.y, AbnormalDetectionParams{});
+  EXPECT_NEAR(e.inlier_noise_sigma_db, e.first_fit.noise_sigma_db, 0.15 * e.first_fit.noise_sigma_db);
+}
+
 TEST(AbnormalDetection, CapsSmallInputsAndBadParams) {
   Rng rng(7);
   Readings r = Simulate(6, 0.0, rng);

@@ -102,62 +102,53 @@ void PredictMap(const std::vector<Point2d>& x, const Eigen::VectorXd& y, const g
                 const gp::FitParams& fit, const std::vector<Point2d>& points, const SignalRecoveryParams& params,
                 Eigen::VectorXd& mean, Eigen::VectorXd& reading) {
   Eigen::VectorXd variance;
+  auto whole = [&] { gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading); };
   const std::size_t n = x.size();
   const auto tile_readings = static_cast<std::size_t>(params.map_tile_readings);
-  if (tile_readings == 0 || n <= tile_readings || points.size() < 2) {
-    gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading);
-    return;
-  }
+  if (tile_readings == 0 || n <= tile_readings || points.size() < 2) return whole();
   const std::size_t tiles = (n + tile_readings - 1) / tile_readings;
-  const std::size_t per_tile = (points.size() + tiles - 1) / tiles;
   const double reach_m = std::max(params.border_margin_m, 3 * hyper.length_scale_m);
-  // Each tile's readings; the tiles only where they cost less than the whole (a long length
-  // scale reaches over most of a region from every tile).
-  const std::vector<std::vector<std::size_t>> tile_of =
-      gp::CompositeBlockIndices(points, per_tile, gp::CompositeBlocks::kSpatial);
-  std::vector<std::vector<std::size_t>> readings_of(tile_of.size());
+  // Each tile's points and readings; the tiles only where they cost less than half the whole (a
+  // long length scale reaches over most of a region from every tile).
+  struct Tile {
+    std::vector<std::size_t> at;  // into points
+    std::vector<Point2d> points, x;
+    std::vector<double> y;
+  };
+  std::vector<Tile> tile_list;
   auto cost = [](double readings, double targets) { return readings * readings * (readings / 3 + targets); };
   double tiled_cost = 0;
-  for (std::size_t t = 0; t < tile_of.size(); ++t) {
-    std::vector<Point2d> tile_points;
-    for (const std::size_t k : tile_of[t]) tile_points.push_back(points[k]);
-    const PointBuckets buckets(tile_points, reach_m);
+  for (std::vector<std::size_t>& at :
+       gp::CompositeBlockIndices(points, (points.size() + tiles - 1) / tiles, gp::CompositeBlocks::kSpatial)) {
+    Tile& tile = tile_list.emplace_back();
+    tile.at = std::move(at);
+    for (const std::size_t k : tile.at) tile.points.push_back(points[k]);
+    const PointBuckets buckets(tile.points, reach_m);
     for (std::size_t i = 0; i < n; ++i) {
-      if (buckets.Nearest(x[i], reach_m) >= 0) readings_of[t].push_back(i);
+      if (buckets.Nearest(x[i], reach_m) < 0) continue;
+      tile.x.push_back(x[i]);
+      tile.y.push_back(y(static_cast<Eigen::Index>(i)));
     }
-    tiled_cost += cost(static_cast<double>(readings_of[t].size()), static_cast<double>(tile_of[t].size()));
+    tiled_cost += cost(static_cast<double>(tile.x.size()), static_cast<double>(tile.at.size()));
   }
-  if (tiled_cost >= 0.5 * cost(static_cast<double>(n), static_cast<double>(points.size()))) {
-    gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading);
-    return;
-  }
+  if (tiled_cost >= 0.5 * cost(static_cast<double>(n), static_cast<double>(points.size()))) return whole();
   const gp::MeanModel mean_model = gp::FitMean(x, y, fit);
   mean.resize(static_cast<Eigen::Index>(points.size()));
   reading.resize(static_cast<Eigen::Index>(points.size()));
-  for (std::size_t t = 0; t < tile_of.size(); ++t) {
-    const std::vector<std::size_t>& tile = tile_of[t];
-    std::vector<Point2d> tile_points, tile_x;
-    std::vector<double> tile_y;
-    for (const std::size_t k : tile) tile_points.push_back(points[k]);
-    for (const std::size_t i : readings_of[t]) {
-      tile_x.push_back(x[i]);
-      tile_y.push_back(y(static_cast<Eigen::Index>(i)));
-    }
-    Eigen::VectorXd tile_mean, tile_reading;
-    if (tile_x.size() < 2) {  // no reading within reach: the prior
-      tile_mean.resize(static_cast<Eigen::Index>(tile.size()));
-      for (std::size_t k = 0; k < tile.size(); ++k) tile_mean(static_cast<Eigen::Index>(k)) = mean_model.At(tile_points[k]);
-      tile_reading = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(tile.size()),
-                                               hyper.signal_sigma_db * hyper.signal_sigma_db +
-                                                   hyper.noise_sigma_db * hyper.noise_sigma_db);
+  for (const Tile& tile : tile_list) {
+    const auto m = static_cast<Eigen::Index>(tile.at.size());
+    Eigen::VectorXd tile_mean(m), tile_reading(m);
+    if (tile.x.size() < 2) {  // no reading within reach: the prior
+      for (Eigen::Index k = 0; k < m; ++k) tile_mean(k) = mean_model.At(tile.points[static_cast<std::size_t>(k)]);
+      tile_reading.setConstant(hyper.signal_sigma_db * hyper.signal_sigma_db + hyper.noise_sigma_db * hyper.noise_sigma_db);
     } else {
-      const Eigen::Map<const Eigen::VectorXd> values(tile_y.data(), static_cast<Eigen::Index>(tile_y.size()));
-      gp::GaussianProcess::WithHyperparameters(tile_x, values, hyper, mean_model, fit)
-          .Predict(tile_points, tile_mean, variance, &tile_reading);
+      const Eigen::Map<const Eigen::VectorXd> values(tile.y.data(), static_cast<Eigen::Index>(tile.y.size()));
+      gp::GaussianProcess::WithHyperparameters(tile.x, values, hyper, mean_model, fit)
+          .Predict(tile.points, tile_mean, variance, &tile_reading);
     }
-    for (std::size_t k = 0; k < tile.size(); ++k) {
-      mean(static_cast<Eigen::Index>(tile[k])) = tile_mean(static_cast<Eigen::Index>(k));
-      reading(static_cast<Eigen::Index>(tile[k])) = tile_reading(static_cast<Eigen::Index>(k));
+    for (Eigen::Index k = 0; k < m; ++k) {
+      mean(static_cast<Eigen::Index>(tile.at[static_cast<std::size_t>(k)])) = tile_mean(k);
+      reading(static_cast<Eigen::Index>(tile.at[static_cast<std::size_t>(k)])) = tile_reading(k);
     }
   }
 }
