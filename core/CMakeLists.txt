@@ -17,6 +17,7 @@ auf_set_warnings(auf_core_types)
 add_library(auf_core
   src/gp/gaussian_process.cpp
   src/gp/kernel_loops.cpp
+  src/gp/wall_crossings.cpp
   src/gp/lapack.cpp
   src/localization/fingerprint_localizer.cpp
   src/localization/particle_filter.cpp

@@ -285,6 +285,10 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   // 4.71 -> 4.52 dB (3F), and the raw no-sojourn database, whose lost readings are all weak,
   // is no longer smoothed over (lost recovery's KNN gain -8 % -> -19 % on 3F, -18 % -> -34 % on 6F).
   recovery_params.map_weak_spacing_m = 0.0;
+  // The robot knows its map and the APs' positions: the GPs model what a multi-wall path loss
+  // leaves (SignalRecoveryParams::mean has the measurements).
+  recovery_params.mean = gp::MeanFunction::kMultiWall;
+  recovery_params.walls = std::make_shared<const gp::WallCrossings>(floor.map);
   double recovery_s = 0, map_s = 0;
 
   // Day 0: the AuF survey without sojourn and stages (a)-(d).

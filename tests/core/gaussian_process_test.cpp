@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "auf/core/error.hpp"
 #include "auf/core/rng.hpp"
@@ -327,6 +328,87 @@ TEST(GaussianProcess, LogDistanceMeanExtrapolatesThePathLoss) {
   EXPECT_NEAR(gp.MeanAt(Point2d(0, 30)), -40 - 30 * std::log10(30.0), 1.0);
   const GaussianProcess constant = GaussianProcess::Fit(x, y, FitParams{});
   EXPECT_GT(constant.Predict(Point2d(60, 0)).mean_db, -75);  // stays near the readings' mean
+}
+
+// A 20 x 10 m grid at 0.1 m with walls (occupied columns) at x = 5, 10 and 15 m, one cell thick
+// except the 0.5 m thick one at 10 m, and a door (free cells) at y = 4-6 m through the one at 5 m.
+OccupancyGrid WalledGrid() {
+  OccupancyGrid grid(200, 100, 0.1, {}, OccupancyGrid::kFree);
+  for (int row = 0; row < 100; ++row) {
+    if (row < 40 || row >= 60) grid.at({50, row}) = OccupancyGrid::kOccupied;
+    for (int col = 100; col < 105; ++col) grid.at({col, row}) = OccupancyGrid::kOccupied;
+    grid.at({150, row}) = OccupancyGrid::kOccupied;
+  }
+  return grid;
+}
+
+TEST(WallCrossings, CountsEachWallOnceWhateverItsThickness) {
+  const WallCrossings walls(WalledGrid());
+  EXPECT_EQ(walls.Count({1, 1}, {4, 9}), 0);
+  EXPECT_EQ(walls.Count({1, 1}, {7, 1}), 1);
+  EXPECT_EQ(walls.Count({1, 1}, {12, 2}), 2);    // the thick wall once
+  EXPECT_EQ(walls.Count({12, 2}, {1, 1}), 2);    // either way
+  EXPECT_EQ(walls.Count({1, 1}, {19, 9}), 3);    // diagonally
+  EXPECT_EQ(walls.Count({1, 5}, {7, 5}), 0);     // through the door
+  EXPECT_EQ(walls.Count({5.02, 1}, {12, 1}), 1); // from inside a wall: that one does not count
+  EXPECT_EQ(walls.Count({1, 1}, {10.2, 1}), 1);  // nor the one the end lies in
+  EXPECT_EQ(walls.Count({-30, 1}, {7, 1}), 1);   // outside the grid: nothing there
+  EXPECT_EQ(walls.Count({1, 1}, {1, 1}), 0);
+  EXPECT_EQ(walls.Count({1, std::numeric_limits<double>::quiet_NaN()}, {7, 1}), 0);
+  // A rotated, shifted grid: the same walls in its own frame.
+  OccupancyGrid turned(200, 100, 0.1, Pose2d{Point2d(3, -2), M_PI / 2}, OccupancyGrid::kFree);
+  turned.cells() = WalledGrid().cells();
+  const WallCrossings turned_walls(turned);
+  auto in_map = [](double x, double y) { return Point2d(3 - y, -2 + x); };  // grid frame -> map
+  EXPECT_EQ(turned_walls.Count(in_map(1, 1), in_map(12, 2)), 2);
+  EXPECT_EQ(turned_walls.Count(in_map(1, 5), in_map(7, 5)), 0);
+  EXPECT_THROW(WallCrossings(OccupancyGrid{}), ConfigError);
+  EXPECT_THROW(WallCrossings(WalledGrid(), 0), ConfigError);
+}
+
+TEST(GaussianProcess, MultiWallMeanFitsTheLossPerWall) {
+  // An AP at (2, 8) m on the walled grid; readings -40 - 20 log10(d) - 6 dB per wall.
+  const auto walls = std::make_shared<const WallCrossings>(WalledGrid());
+  const Point2d ap(2, 8);
+  Rng rng(12);
+  std::vector<Point2d> x;
+  Eigen::VectorXd y(300);
+  for (int i = 0; i < 300; ++i) {
+    x.emplace_back(rng.Uniform(0.5, 19.5), rng.Uniform(0.5, 9.5));
+    y(i) = -40 - 20 * std::log10(std::max(1.0, (x.back() - ap).norm())) - 6.0 * walls->Count(ap, x.back()) +
+           rng.Normal(0, 1.0);
+  }
+  FitParams params;
+  params.mean = MeanFunction::kMultiWall;
+  params.ap_position_m = ap;
+  params.walls = walls;
+  const MeanModel mean = FitMean(x, y, params);
+  EXPECT_NEAR(mean.wall_db, -6.0, 0.3);
+  EXPECT_NEAR(mean.slope_db_per_decade, -20.0, 1.5);
+  // The GP's residual is then white: a long length scale, the readings' own noise.
+  const GaussianProcess gp = GaussianProcess::Fit(x, y, params);
+  EXPECT_NEAR(gp.hyperparameters().noise_sigma_db, 1.0, 0.2);
+  ASSERT_EQ(walls->Count(ap, Point2d(17, 5)), 3);
+  ASSERT_EQ(walls->Count(ap, Point2d(7, 4)), 0);  // through the door
+  EXPECT_NEAR(gp.Predict(Point2d(17, 5)).mean_db, -40 - 20 * std::log10((Point2d(17, 5) - ap).norm()) - 18.0, 1.0);
+  EXPECT_NEAR(gp.Predict(Point2d(7, 4)).mean_db, -40 - 20 * std::log10((Point2d(7, 4) - ap).norm()), 1.0);
+  // Walls that would add signal are no walls: the term is left out.
+  Eigen::VectorXd up(300);
+  for (int i = 0; i < 300; ++i) up(i) = -60 + 4.0 * walls->Count(ap, x[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(FitMean(x, up, params).wall_db, 0.0);
+  // Readings that all see the same walls: no wall term either, the fit stays log-distance.
+  std::vector<Point2d> room;
+  Eigen::VectorXd room_y(50);
+  for (int i = 0; i < 50; ++i) {
+    room.emplace_back(rng.Uniform(0.5, 4.5), rng.Uniform(0.5, 9.5));
+    room_y(i) = -40 - 20 * std::log10(std::max(1.0, (room.back() - ap).norm()));
+  }
+  const MeanModel in_room = FitMean(room, room_y, params);
+  EXPECT_EQ(in_room.wall_db, 0.0);
+  EXPECT_NEAR(in_room.slope_db_per_decade, -20.0, 1e-6);
+  FitParams no_walls = params;
+  no_walls.walls = nullptr;
+  EXPECT_THROW(GaussianProcess::Fit(x, y, no_walls), ConfigError);
 }
 
 TEST(GaussianProcess, DuplicateLocationsWithoutNoiseGetJitter) {

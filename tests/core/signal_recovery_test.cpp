@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include "auf/core/error.hpp"
@@ -276,6 +278,75 @@ TEST(SignalRecovery, ALargeRegionsTiledMapIsTheWholePosterior) {
   }
   tiled.map_tile_readings = 10;
   EXPECT_THROW(FitFingerprintMap(db, region_of_location, aps, grid, region_of_grid, tiled, {}), ConfigError);
+}
+
+// One region, 20 x 8 m at 0.1 m, split by a wall at x = 10 m with a 1 m door at y = 3.5-4.5 m;
+// AP0 at (4, 4) is placed, AP1 at (16, 4) is not. Readings: log-distance path loss, 10 dB per
+// wall crossed, 2 dB noise.
+TEST(SignalRecovery, TheMultiWallMeanFollowsTheWallsOfAPlacedAp) {
+  OccupancyGrid grid(200, 80, 0.1, {}, OccupancyGrid::kFree);
+  for (int row = 0; row < 80; ++row) {
+    if (row < 35 || row >= 45) grid.at({100, row}) = OccupancyGrid::kOccupied;
+  }
+  const auto walls = std::make_shared<const gp::WallCrossings>(grid);
+  const std::array<Point2d, 2> at = {Point2d(4, 4), Point2d(16, 4)};
+  auto clean = [&](const Point2d& p, int a) {
+    return -38 - 22 * std::log10(std::max(1.0, (p - at[static_cast<std::size_t>(a)]).norm())) -
+           10.0 * walls->Count(at[static_cast<std::size_t>(a)], p);
+  };
+  Rng rng(21);
+  std::vector<Point2d> scans;
+  for (int lane = 0; lane < 5; ++lane) {
+    for (int k = 0; k < 40; ++k) scans.emplace_back(0.25 + k * 0.5, 0.8 + lane * 1.6);
+  }
+  SignalRecoveryInput input;
+  input.survey = FingerprintDatabase(scans, 2);
+  for (int a = 0; a < 2; ++a) {
+    AccessPoint ap;
+    ap.name = "AP" + std::to_string(a);
+    ap.bssid[0] = Bssid(0x100 + static_cast<std::uint64_t>(a));
+    if (a == 0) ap.position_m = at[0];
+    input.aps.Add(ap);
+  }
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    input.region_of_location.push_back(0);
+    for (int a = 0; a < 2; ++a) {
+      input.survey.Set(i, static_cast<std::size_t>(a), Band::k2G4, std::round(clean(scans[i], a) + rng.Normal(0, 2)),
+                       Provenance::kMeasured);
+    }
+  }
+  for (int gx = 0; gx < 25; ++gx) {
+    for (int gy = 0; gy < 10; ++gy) {
+      input.grid_m.emplace_back(0.4 + gx * 0.8, 0.4 + gy * 0.8);
+      input.region_of_grid.push_back(0);
+    }
+  }
+  SignalRecoveryParams constant, multi_wall;
+  multi_wall.mean = gp::MeanFunction::kMultiWall;
+  multi_wall.walls = walls;
+  const SignalRecoveryResult c = RecoverSignals(input, constant);
+  const SignalRecoveryResult m = RecoverSignals(input, multi_wall);
+  auto rmse = [&](const FingerprintMap& map, int a) {
+    double sum = 0;
+    for (std::size_t g = 0; g < input.grid_m.size(); ++g) {
+      sum += std::pow(map.mean(g, static_cast<std::size_t>(a), Band::k2G4) - clean(input.grid_m[g], a), 2);
+    }
+    return std::sqrt(sum / static_cast<double>(input.grid_m.size()));
+  };
+  // The placed AP's map keeps the 10 dB step at the wall; the constant mean blurs it.
+  EXPECT_LT(rmse(m.map, 0), 0.25 * rmse(c.map, 0)) << rmse(m.map, 0) << " dB against " << rmse(c.map, 0);  // 0.29 / 2.37
+  EXPECT_LT(rmse(m.map, 0), 0.8);
+  // The AP without a position keeps the constant mean: the same map.
+  for (std::size_t g = 0; g < input.grid_m.size(); ++g) {
+    EXPECT_EQ(m.map.mean(g, 1, Band::k2G4), c.map.mean(g, 1, Band::k2G4)) << g;
+  }
+  // Without walls the multi-wall mean is the log-distance one.
+  SignalRecoveryParams log_distance, no_walls = multi_wall;
+  log_distance.mean = gp::MeanFunction::kLogDistance;
+  no_walls.walls = nullptr;
+  const FingerprintMap a = RecoverSignals(input, no_walls).map, b = RecoverSignals(input, log_distance).map;
+  for (std::size_t g = 0; g < input.grid_m.size(); ++g) EXPECT_EQ(a.mean(g, 0, Band::k2G4), b.mean(g, 0, Band::k2G4)) << g;
+  EXPECT_NE(a.mean(0, 0, Band::k2G4), m.map.mean(0, 0, Band::k2G4));
 }
 
 TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {

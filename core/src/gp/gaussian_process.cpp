@@ -38,9 +38,10 @@ void FitParams::Validate() const {
     require(initial->signal_sigma_db > 0 && initial->length_scale_m > 0 && initial->noise_sigma_db > 0,
             "initial.noise_sigma_db", initial->noise_sigma_db, "initial hyperparameters must all be > 0");
   }
-  if (mean == MeanFunction::kLogDistance && !ap_position_m) {
-    throw ConfigError("gp::FitParams.ap_position_m: required by the log-distance mean");
+  if (mean != MeanFunction::kConstant && !ap_position_m) {
+    throw ConfigError("gp::FitParams.ap_position_m: required by the log-distance and multi-wall means");
   }
+  if (mean == MeanFunction::kMultiWall && !walls) throw ConfigError("gp::FitParams.walls: required by the multi-wall mean");
 }
 
 namespace {
@@ -515,27 +516,65 @@ GaussianProcess GaussianProcess::Fit(std::vector<Point2d> x_m, Eigen::VectorXd y
 
 double MeanModel::At(const Point2d& x) const {
   if (kind == MeanFunction::kConstant) return offset_db;
-  return offset_db + slope_db_per_decade * std::log10(std::max(1.0, (x - ap_position_m).norm()));
+  return AtFeatures(Features(x));
+}
+
+Eigen::Vector2d MeanModel::Features(const Point2d& x) const {
+  if (kind == MeanFunction::kConstant) return Eigen::Vector2d::Zero();
+  const double h = std::log10(std::max(1.0, (x - ap_position_m).norm()));
+  const double w = kind == MeanFunction::kMultiWall && walls ? walls->Count(ap_position_m, x) : 0.0;
+  return {h, w};
+}
+
+MeanModel FitMeanTemplate(const FitParams& params) {
+  MeanModel mean;
+  mean.kind = params.mean;
+  if (params.mean == MeanFunction::kConstant) return mean;
+  AUF_CHECK(params.ap_position_m) << "log-distance mean without an AP position";
+  mean.ap_position_m = *params.ap_position_m;
+  if (params.mean == MeanFunction::kMultiWall) {
+    AUF_CHECK(params.walls) << "multi-wall mean without walls";
+    mean.walls = params.walls;
+  }
+  return mean;
+}
+
+MeanModel FitMeanOnFeatures(const Eigen::MatrixX2d& features, const Eigen::VectorXd& y_db, const FitParams& params) {
+  MeanModel mean = FitMeanTemplate(params);
+  const auto n = y_db.size();
+  AUF_CHECK(features.rows() == n) << features.rows() << " feature rows for " << n << " readings";
+  mean.offset_db = n > 0 ? y_db.mean() : 0.0;
+  if (params.mean == MeanFunction::kConstant || n < 2) return mean;
+  // Least squares on the covariates that vary; a wall term of the wrong sign (walls that would
+  // add signal: a door's cells, clutter) is left out.
+  auto varies = [&](int c) { return features.col(c).maxCoeff() - features.col(c).minCoeff() > 1e-6; };
+  const bool use_h = varies(0);
+  bool use_w = params.mean == MeanFunction::kMultiWall && varies(1);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int k = 1 + use_h + use_w;
+    Eigen::MatrixXd h(n, k);
+    h.col(0).setOnes();
+    int c = 1;
+    if (use_h) h.col(c++) = features.col(0);
+    if (use_w) h.col(c++) = features.col(1);
+    const Eigen::VectorXd coefficients = h.colPivHouseholderQr().solve(y_db);
+    if (use_w && coefficients(k - 1) > 0) {
+      use_w = false;
+      continue;
+    }
+    mean.offset_db = coefficients(0);
+    mean.slope_db_per_decade = use_h ? coefficients(1) : 0.0;
+    mean.wall_db = use_w ? coefficients(k - 1) : 0.0;
+    break;
+  }
+  return mean;
 }
 
 MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
-  MeanModel mean;
-  mean.kind = params.mean;
-  mean.offset_db = y_db.mean();
-  if (params.mean != MeanFunction::kLogDistance) return mean;
-  AUF_CHECK(params.ap_position_m) << "log-distance mean without an AP position";
-  mean.ap_position_m = *params.ap_position_m;
-  const auto n = y_db.size();
-  Eigen::MatrixXd H(n, 2);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    H(i, 0) = 1.0;
-    H(i, 1) = std::log10(std::max(1.0, (x_m[static_cast<std::size_t>(i)] - mean.ap_position_m).norm()));
-  }
-  if (H.col(1).maxCoeff() - H.col(1).minCoeff() <= 1e-6) return mean;
-  const Eigen::Vector2d coefficients = H.colPivHouseholderQr().solve(y_db);
-  mean.offset_db = coefficients(0);
-  mean.slope_db_per_decade = coefficients(1);
-  return mean;
+  const MeanModel shape = FitMeanTemplate(params);
+  Eigen::MatrixX2d features(static_cast<Eigen::Index>(x_m.size()), 2);
+  for (std::size_t i = 0; i < x_m.size(); ++i) features.row(static_cast<Eigen::Index>(i)) = shape.Features(x_m[i]).transpose();
+  return FitMeanOnFeatures(features, y_db, params);
 }
 
 namespace {

@@ -39,12 +39,13 @@ Eigen::MatrixXd InverseFactor(const std::vector<Point2d>& x, const gp::Hyperpara
 // column of j vanish in P'. P0 = W^T W is kept as its factor W (lower triangular), which costs a
 // third less to compute than P0 itself (a triangular inverse without dlauum's product): its
 // diagonal is W's column norms, and its column j, W^T W e_j, is a product with W's rows from j
-// on (O(n^2), a few per task). With the mean function's basis (readings, ones, log-distances)
+// on (O(n^2), a few per task). With the mean function's basis (readings, ones, log-distances, walls)
 // kept multiplied by P0, the posterior's alpha = P r and the diagonal of P cost O(n k) per
 // removal (k removals so far) instead of the O(n^2) of updating P itself.
 class KeptInverse {
  public:
-  // `basis` columns: the readings, ones and log-distances (zero rows for removed readings).
+  // `basis` columns: the readings, ones, log-distances and wall counts (zero rows for removed
+  // readings).
   KeptInverse(Eigen::MatrixXd w0, Eigen::MatrixXd basis, std::size_t max_removals)
       : u_(w0.rows(), static_cast<Eigen::Index>(max_removals)), basis_(std::move(basis)) {
     Reset(std::move(w0));
@@ -61,8 +62,8 @@ class KeptInverse {
 
   double Diagonal(Eigen::Index i) const { return diagonal_(i); }
 
-  // P r for the residual r = basis * coefficients (readings - offset - slope log-distance).
-  Eigen::VectorXd Alpha(const Eigen::Vector3d& coefficients) const {
+  // P r for the residual r = basis * coefficients (readings - offset - slope log-distance - c walls).
+  Eigen::VectorXd Alpha(const Eigen::Vector4d& coefficients) const {
     const auto u = u_.leftCols(used_);
     Eigen::VectorXd alpha = p0_basis_ * coefficients;
     alpha.noalias() -= u * (u.transpose() * (basis_ * coefficients));
@@ -109,15 +110,17 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   const auto n = static_cast<std::size_t>(y_db.size());
   const auto cap = static_cast<std::size_t>(std::ceil(params.max_remove_fraction * static_cast<double>(n)));
 
-  // The mean function's basis: a + b h(x), h the log-distance (zero for the constant mean).
-  Eigen::MatrixXd basis(static_cast<Eigen::Index>(n), 3);
+  // The mean function's basis: a + b h(x) + c w(x), h the log-distance and w the walls crossed
+  // (zero where the mean function has them not); column 0 holds the readings.
+  const gp::MeanModel shape = gp::FitMeanTemplate(params.fit);
+  Eigen::MatrixXd basis(static_cast<Eigen::Index>(n), 4);
   for (std::size_t i = 0; i < n; ++i) {
     const auto k = static_cast<Eigen::Index>(i);
+    const Eigen::Vector2d features = shape.Features(x_m[i]);
     basis(k, 0) = y_db(k);
     basis(k, 1) = 1.0;
-    basis(k, 2) = params.fit.mean == gp::MeanFunction::kLogDistance
-                      ? std::log10(std::max(1.0, (x_m[i] - *params.fit.ap_position_m).norm()))
-                      : 0.0;
+    basis(k, 2) = features(0);
+    basis(k, 3) = features(1);
   }
   std::vector<bool> kept(n, true);
   std::size_t kept_count = n;
@@ -126,19 +129,23 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   Eigen::VectorXd alpha;
   std::vector<Point2d> kept_x;
   Eigen::VectorXd kept_y;
+  Eigen::MatrixX2d kept_features;
   auto collect_kept = [&]() {
     kept_x.clear();
     kept_y.resize(static_cast<Eigen::Index>(kept_count));
+    kept_features.resize(static_cast<Eigen::Index>(kept_count), 2);
     for (std::size_t i = 0; i < n; ++i) {
       if (!kept[i]) continue;
-      kept_y(static_cast<Eigen::Index>(kept_x.size())) = y_db(static_cast<Eigen::Index>(i));
+      const auto row = static_cast<Eigen::Index>(kept_x.size());
+      kept_y(row) = y_db(static_cast<Eigen::Index>(i));
+      kept_features.row(row) = basis.block<1, 2>(static_cast<Eigen::Index>(i), 2);
       kept_x.push_back(x_m[i]);
     }
   };
   auto update_posterior = [&]() {
     collect_kept();
-    mean = gp::FitMean(kept_x, kept_y, params.fit);
-    alpha = inverse.Alpha(Eigen::Vector3d(1.0, -mean.offset_db, -mean.slope_db_per_decade));
+    mean = gp::FitMeanOnFeatures(kept_features, kept_y, params.fit);
+    alpha = inverse.Alpha(Eigen::Vector4d(1.0, -mean.offset_db, -mean.slope_db_per_decade, -mean.wall_db));
   };
   // ML-II on the readings kept (warm-started), then the factor of K^-1 over them, zeros elsewhere.
   auto refit_on_kept = [&]() {
@@ -230,7 +237,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper.length_scale_m * hyper.length_scale_m);
   for (const std::size_t removed : out.abnormal) {
-    double mu = mean.At(x_m[removed]);
+    double mu = mean.AtFeatures(basis.block<1, 2>(static_cast<Eigen::Index>(removed), 2).transpose());
     for (std::size_t i = 0; i < n; ++i) {
       if (kept[i]) mu += sf2 * std::exp(-inv_2l2 * (x_m[i] - x_m[removed]).squaredNorm()) * alpha(static_cast<Eigen::Index>(i));
     }

@@ -94,6 +94,17 @@ std::vector<TaskKey> Tasks(const std::vector<int>& region_of_location, const std
   return tasks;
 }
 
+// The GP fit of one AP's task: params.mean where the AP's position is known (multi-wall only
+// with walls), else the constant mean.
+gp::FitParams TaskFit(const SignalRecoveryParams& params, const AccessPoint& ap) {
+  gp::FitParams fit = params.abnormal.fit;
+  if (params.mean == gp::MeanFunction::kConstant || !ap.position_m) return fit;
+  fit.mean = params.mean == gp::MeanFunction::kMultiWall && !params.walls ? gp::MeanFunction::kLogDistance : params.mean;
+  fit.ap_position_m = ap.position_m;
+  fit.walls = params.walls;
+  return fit;
+}
+
 // The map's posterior at `points` from the readings (x, y) under `hyper`: in one piece, or, for
 // more than params.map_tile_readings readings, in spatially compact tiles of the points, each
 // from the readings within max(border margin, 3 l) of its points (their kernel weight beyond is
@@ -233,7 +244,7 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
       const Eigen::Map<const Eigen::VectorXd> values(y.data(), static_cast<Eigen::Index>(y.size()));
       const auto warm_it = warm.find({key.region, key.ap, BandIndex(key.band)});
       const AbnormalDetection* d = warm_it != warm.end() && warm_it->second->tested ? warm_it->second : nullptr;
-      gp::FitParams fit = params.abnormal.fit;
+      gp::FitParams fit = TaskFit(params, aps[ap]);
       gp::Hyperparameters hyper;
       if (d && !params.map_reoptimise) {
         hyper = d->final_fit;
@@ -347,8 +358,10 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
     out.ap = key.ap;
     out.band = key.band;
     out.readings = static_cast<int>(y.size());
+    AbnormalDetectionParams abnormal = params.abnormal;
+    abnormal.fit = TaskFit(params, input.aps[ap]);
     out.detection = DetectAbnormal(x, Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())),
-                                   params.abnormal);
+                                   abnormal);
     out.seconds = Since(task_start);
   });
   result.recovered = result.after_lost;

@@ -3,19 +3,21 @@
 /// Gaussian-process regression of RSSI over the floor (Rasmussen and Williams, Gaussian Processes
 /// for Machine Learning, 2006, ch. 2 and 5): a squared-exponential kernel
 ///   k(x, x') = sigma_f^2 exp(-|x - x'|^2 / (2 l^2)),  plus noise sigma_n^2 on the diagonal,
-/// over a mean function fitted first by least squares (a constant, or a + b log10(distance to the
-/// AP) for a log-distance path loss), with the hyperparameters chosen by maximising the log
+/// over a mean function fitted first by least squares (a constant; a + b log10(distance to the
+/// AP) for a log-distance path loss; or that plus c per wall crossed, the multi-wall model), with the hyperparameters chosen by maximising the log
 /// marginal likelihood (ML-II) with its analytic gradient, by L-BFGS-B (LBFGSpp) over the log
 /// parameters within bounds, from a few deterministic starting points.
 ///
 /// The paper's abnormal-signal test, fingerprint map and Bayes localization all use this model.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "auf/core/gp/wall_crossings.hpp"
 #include "auf/core/types/geometry.hpp"
 
 namespace auf::gp {
@@ -30,6 +32,11 @@ struct Hyperparameters {
 enum class MeanFunction {
   kConstant,     ///< The readings' mean.
   kLogDistance,  ///< a + b log10(max(d, 1 m)), d the distance to FitParams::ap_position_m.
+  /// a + b log10(max(d, 1 m)) + c w, w the walls between the AP and the point
+  /// (FitParams::walls): the multi-wall model, c the loss per wall (<= 0; fitted per task, as
+  /// walls differ in material from building to building). Where every reading sees the same
+  /// number of walls, or c would come out positive, the wall term is left out (c = 0).
+  kMultiWall,
 };
 
 /// How the composite likelihood deals the readings into blocks.
@@ -40,7 +47,8 @@ enum class CompositeBlocks {
 
 struct FitParams {
   MeanFunction mean = MeanFunction::kConstant;
-  std::optional<Point2d> ap_position_m;            ///< Required by kLogDistance.
+  std::optional<Point2d> ap_position_m;            ///< Required by kLogDistance and kMultiWall.
+  std::shared_ptr<const WallCrossings> walls;      ///< Required by kMultiWall.
   /// Hyperparameter bounds (the optimiser works on their logs). The noise floor keeps the kernel
   /// matrix well conditioned: 0.3 dB is below the 1 dB RSSI quantisation of WiFi chips.
   double signal_sigma_min_db = 0.5, signal_sigma_max_db = 40.0;
@@ -92,12 +100,26 @@ struct FitParams {
 struct MeanModel {
   MeanFunction kind = MeanFunction::kConstant;
   Point2d ap_position_m = Point2d::Zero();
+  std::shared_ptr<const WallCrossings> walls;  ///< kMultiWall.
   double offset_db = 0;          ///< a
   double slope_db_per_decade = 0;  ///< b (0 for the constant mean)
+  double wall_db = 0;            ///< c, per wall (kMultiWall; 0 otherwise)
   double At(const Point2d& x) const;
+  /// The mean function's covariates at x: log10(max(d, 1 m)) and the walls crossed (0 where the
+  /// kind has none).
+  Eigen::Vector2d Features(const Point2d& x) const;
+  /// a + b h + c w from Features().
+  double AtFeatures(const Eigen::Vector2d& features) const {
+    return offset_db + slope_db_per_decade * features(0) + wall_db * features(1);
+  }
 };
 /// The mean function by least squares (all readings at one distance: the constant mean).
 MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params);
+/// The same from the readings' features (rows: MeanModel::Features of each reading, as
+/// `FitMeanTemplate(params)` gives them), for callers that refit the mean often on subsets.
+MeanModel FitMeanOnFeatures(const Eigen::MatrixX2d& features, const Eigen::VectorXd& y_db, const FitParams& params);
+/// A mean model of params' kind and geometry with zero coefficients (for its Features()).
+MeanModel FitMeanTemplate(const FitParams& params);
 
 /// The composite likelihood's blocks of at most `m` readings (indices into `x_m`, ascending in
 /// each block), B = ceil(n / m) of them. kInterleaved: reading i into block i mod B. kSpatial:

@@ -29,6 +29,7 @@
 ///    time 0.35 -> 0.29 s).
 ///  - Tasks are independent; `threads` runs them in parallel with identical results.
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -73,6 +74,17 @@ struct SignalRecoveryParams {
   /// for n readings and m grid points). The default scenario's 3F ring corridor is one region of
   /// 2 800 scans: map time per floor 70 s whole, 41 s at 800, 30 s at 400, maps equal to 0.001 dB.
   int map_tile_readings = 400;
+  /// The mean function of (b)'s and (d)'s GPs for an AP whose position is known (the others keep
+  /// the constant mean). kConstant: the readings' mean, as the paper and the peer (scikit-learn's
+  /// normalize_y) have it. kLogDistance: a + b log10(d), the path loss. kMultiWall: that plus a
+  /// loss per wall of `walls` between the AP and the reading (the log-distance mean without
+  /// them). The GP then models only what the propagation model leaves; on the default scenario
+  /// (`auf demo --recovery`) the multi-wall mean gave map RMSE 4.52 -> 4.00 dB (3F) and 3.68 ->
+  /// 3.45 dB (6F), abnormal precision 0.37 -> 0.41 and 0.51 -> 0.56 at recall 0.58 -> 0.55 and
+  /// 0.69 -> 0.61, the lost-recovered database's KNN error 1.87 -> 1.72 m and 1.82 -> 1.69 m (the
+  /// log-distance mean alone: 4.18 / 3.53 dB, 1.77 / 1.73 m).
+  gp::MeanFunction mean = gp::MeanFunction::kConstant;
+  std::shared_ptr<const gp::WallCrossings> walls;  ///< The floor's walls, for kMultiWall.
   int threads = 1;
   void Validate() const;
 };
