@@ -261,6 +261,8 @@ int main(int argc, char** argv) {
   recover_peer->add_option("--border-margin", recover_request.params.border_margin_m,
                            "Metres of neighbouring scans each region's map fit also takes (0: the peer's rule)")
       ->capture_default_str();
+  recover_peer->add_flag("--refine-lost", recover_request.params.refine_lost,
+                         "Lost readings recovered from the other band take the detection GP's posterior mean there");
   bool recover_map_reuse = false;
   recover_peer->add_flag("--map-reuse", recover_map_reuse,
                          "Reuse the detection's hyperparameters for the map instead of re-running ML-II");

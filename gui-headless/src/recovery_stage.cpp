@@ -289,6 +289,9 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   // leaves (SignalRecoveryParams::mean has the measurements).
   recovery_params.mean = gp::MeanFunction::kMultiWall;
   recovery_params.walls = std::make_shared<const gp::WallCrossings>(floor.map);
+  // Lost readings: the band difference's estimate, then (b)'s GP weighs it against the band's
+  // own readings around it (lost RMSE 4.52 -> 3.41 dB on 3F, 4.35 -> 3.23 dB on 6F).
+  recovery_params.refine_lost = true;
   double recovery_s = 0, map_s = 0;
 
   // Day 0: the AuF survey without sojourn and stages (a)-(d).
@@ -313,6 +316,7 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   metrics.Set(r + ".survey_scans", static_cast<double>(run.survey.scans.size()));
   metrics.Set(r + ".regions", static_cast<double>(plan.path.regions.size()));
   metrics.Set(r + ".lost_recovered", static_cast<double>(result.lost.recovered));
+  metrics.Set(r + ".lost_refined", static_cast<double>(result.lost_refined));
   metrics.Set(r + ".filled_weak", static_cast<double>(result.lost.filled_weak));
   SetScore(metrics, r, ScoreDay(run.truth, input.survey, result, result.recovered));
   metrics.Set(r + ".resurvey_points", static_cast<double>(result.resurvey_locations.size()));

@@ -2,8 +2,9 @@
 # Side by side with the scikit-learn peer (issue 7): generates the peer's inputs for each scan
 # count, runs the peer (refit fixed, OpenBLAS one thread, its README's malloc settings) and
 # `auf recover-peer` (one thread, then both cores, then one thread with the peer's refit rule,
-# --refit relative) on the same files, and prints time per stage, the ratio and the quality
-# figures of both.
+# --refit relative, then one thread with the lost readings refined by the detection GP,
+# --refine-lost) on the same files, and prints time per stage, the ratio and the quality figures
+# of both.
 #
 #   tests/bench/peer_compare.sh [BUILD_DIR] [N ...]      (default: build 300 1000 3000)
 #
@@ -34,6 +35,7 @@ for n in "${counts[@]}"; do
   "$auf" -q recover-peer "$data" --out "$work/auf${n}_t1" --threads 1 >/dev/null
   "$auf" -q recover-peer "$data" --out "$work/auf${n}_t2" --threads 2 >/dev/null
   "$auf" -q recover-peer "$data" --out "$work/auf${n}_rel" --threads 1 --refit relative >/dev/null
+  "$auf" -q recover-peer "$data" --out "$work/auf${n}_refine" --threads 1 --refine-lost >/dev/null
 done
 "$py" - "$work" "${counts[@]}" <<'PY'
 import json, sys
@@ -47,15 +49,15 @@ def quality(q):
     b = q["b_detection_measured_cells"]
     return (q["a_lost_recovery_final_db"]["all"]["rmse_vs_clean"], b["precision"], b["recall"],
             q["d_map"]["24"]["rmse_vs_clean"], q["d_map"]["5"]["rmse_vs_clean"])
-print(f"{'n':>5} {'run':<9}" + "".join(f"{s:>16}" for s in stages) + f"{'a-d s':>9}{'ratio':>8}"
+print(f"{'n':>5} {'run':<10}" + "".join(f"{s:>16}" for s in stages) + f"{'a-d s':>9}{'ratio':>8}"
       f"{'lost dB':>9}{'prec':>7}{'recall':>7}{'map24':>7}{'map5':>7}")
 for n in counts:
     pt, pq = load(f"{work}/peer{n}")
     peer_total = sum(pt[s] for s in stages)
     for name, d in [("peer", f"{work}/peer{n}"), ("auf 1 thr", f"{work}/auf{n}_t1"), ("auf 2 thr", f"{work}/auf{n}_t2"),
-                    ("auf rel", f"{work}/auf{n}_rel")]:
+                    ("auf rel", f"{work}/auf{n}_rel"), ("auf refine", f"{work}/auf{n}_refine")]:
         t, q = load(d)
         total = sum(t[s] for s in stages)
-        print(f"{n:>5} {name:<9}" + "".join(f"{t[s]:>16.3f}" for s in stages) + f"{total:>9.2f}{peer_total / total:>8.1f}"
+        print(f"{n:>5} {name:<10}" + "".join(f"{t[s]:>16.3f}" for s in stages) + f"{total:>9.2f}{peer_total / total:>8.1f}"
               + "".join(f"{v:>9.3f}" if i == 0 else f"{v:>7.3f}" for i, v in enumerate(quality(q))))
 PY

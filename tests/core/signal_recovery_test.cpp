@@ -133,6 +133,47 @@ TEST(SignalRecovery, FirstSurveyListsResurveyPointsAndThreadsChangeNothing) {
   EXPECT_EQ(one.resurvey_locations, two.resurvey_locations);
 }
 
+// refine_lost: the band difference's estimates of lost readings take (b)'s posterior mean, nearer
+// the clean signal; nothing else in the database moves.
+TEST(SignalRecovery, RefiningLostReadingsWithTheBandsGpBringsThemNearerTheTruth) {
+  Rng rng(3);
+  const World w = MakeWorld(rng, false);
+  SignalRecoveryParams refine;
+  refine.refine_lost = true;
+  const SignalRecoveryResult paper = RecoverSignals(w.input, SignalRecoveryParams{});
+  const SignalRecoveryResult refined = RecoverSignals(w.input, refine);
+  double paper_sq = 0, refined_sq = 0;
+  std::size_t lost = 0, changed = 0;
+  for (std::size_t i = 0; i < w.clean.size(); ++i) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      for (const Band band : kBands) {
+        const double before = paper.after_lost.rssi_dbm(i, a, band), after = refined.after_lost.rssi_dbm(i, a, band);
+        EXPECT_EQ(paper.after_lost.provenance(i, a, band), refined.after_lost.provenance(i, a, band));
+        changed += before != after && !(std::isnan(before) && std::isnan(after));
+        if (paper.after_lost.provenance(i, a, band) != Provenance::kRecoveredDualBand) {
+          if (!std::isnan(before)) {
+            EXPECT_EQ(before, after) << i << " " << a;
+          }
+          continue;
+        }
+        ++lost;
+        if (before == after) continue;  // flagged abnormal: (c) replaces it
+        const double clean = w.clean[i][2 * a + static_cast<std::size_t>(BandIndex(band))];
+        paper_sq += (before - clean) * (before - clean);
+        refined_sq += (after - clean) * (after - clean);
+      }
+    }
+  }
+  ASSERT_GT(lost, 50u);
+  EXPECT_GT(refined.lost_refined, lost / 2);
+  EXPECT_LE(refined.lost_refined, lost);  // the flagged ones keep the SVR's value
+  EXPECT_EQ(changed, refined.lost_refined);
+  EXPECT_EQ(paper.lost_refined, 0u);
+  const double paper_rmse = std::sqrt(paper_sq / static_cast<double>(changed));
+  const double refined_rmse = std::sqrt(refined_sq / static_cast<double>(changed));
+  EXPECT_LT(refined_rmse, 0.6 * paper_rmse) << refined_rmse << " dB against " << paper_rmse;  // 1.08 / 2.57
+}
+
 // First survey: the resurvey's sojourn readings (the clean signal plus 1 dB noise here) replace
 // the GP's predictions at the listed locations, and the map refitted on the merged database is
 // closer to the clean field. Stage (d) alone on RecoverSignals's database gives its map.

@@ -100,8 +100,8 @@ TEST(RecoverPeer, RunsStagesAToDOnThePeersFilesAndScoresThem) {
   EXPECT_EQ(recovered.database.Count(Provenance::kLost), 0u);
 }
 
-// The command line's options reach the recovery: each --refit rule, --no-prev and --fixed-svr
-// through the real binary, read back from the files it writes.
+// The command line's options reach the recovery: each --refit rule, --no-prev, --fixed-svr and
+// --refine-lost through the real binary, read back from the files it writes.
 TEST(RecoverPeer, CommandLineOptionsReachTheRecovery) {
   test::TempDir data, work;
   WritePeerData(data.path());
@@ -136,6 +136,11 @@ TEST(RecoverPeer, CommandLineOptionsReachTheRecovery) {
   const auto [fixed_svr, fixed_svr_timings] = run("fixed_svr", "--fixed-svr");
   EXPECT_NE(fixed_svr["a_lost_recovery"], fixed["a_lost_recovery"]);
   EXPECT_EQ(fixed_svr["a_lost_recovery"]["all"]["count"], fixed["a_lost_recovery"]["all"]["count"]);
+  // --refine-lost moves the recovered lost readings nearer the clean signal and flags the same.
+  const auto [refined, refined_timings] = run("refine", "--refine-lost");
+  EXPECT_EQ(refined["b_detection_measured_cells"], fixed["b_detection_measured_cells"]);
+  EXPECT_LT(refined["a_lost_recovery_final_db"]["all"]["rmse_vs_clean"].get<double>(),
+            fixed["a_lost_recovery_final_db"]["all"]["rmse_vs_clean"].get<double>());
   // An unknown rule is a usage error that names the option, and writes nothing.
   const test::CommandResult bad = test::RunAuf(
       "-q recover-peer " + data.path().string() + " --out " + (work.path() / "bad").string() + " --refit sometimes",

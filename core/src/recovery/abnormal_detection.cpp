@@ -243,6 +243,15 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     }
     out.predicted_db.push_back(mu);
   }
+  const double sn2 = hyper.noise_sigma_db * hyper.noise_sigma_db;
+  out.fitted_db.resize(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (kept[i]) out.fitted_db(k) = y_db(k) - sn2 * alpha(k);
+  }
+  for (std::size_t r = 0; r < out.abnormal.size(); ++r) {
+    out.fitted_db(static_cast<Eigen::Index>(out.abnormal[r])) = out.predicted_db[r];
+  }
   return out;
 }
 

@@ -364,6 +364,22 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
                                    abnormal);
     out.seconds = Since(task_start);
   });
+  if (params.refine_lost) {
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      const AbnormalDetection& d = result.detection[t].detection;
+      if (!d.tested) continue;
+      std::vector<bool> removed(task_cells[t].size(), false);
+      for (const std::size_t k : d.abnormal) removed[k] = true;
+      const auto ap = static_cast<std::size_t>(tasks[t].ap);
+      for (std::size_t k = 0; k < task_cells[t].size(); ++k) {
+        const std::size_t i = task_cells[t][k];
+        if (removed[k] || result.after_lost.provenance(i, ap, tasks[t].band) != Provenance::kRecoveredDualBand) continue;
+        result.after_lost.Set(i, ap, tasks[t].band, std::max(weak, d.fitted_db(static_cast<Eigen::Index>(k))),
+                              Provenance::kRecoveredDualBand);
+        ++result.lost_refined;
+      }
+    }
+  }
   result.recovered = result.after_lost;
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     for (const std::size_t k : result.detection[t].detection.abnormal) {

@@ -76,6 +76,10 @@ struct AbnormalDetection {
   std::vector<std::size_t> abnormal;     ///< Indices into the input, in removal order.
   std::vector<double> predicted_db;      ///< The final GP's mean at each abnormal reading.
   std::vector<double> residuals;         ///< |r| of each removal when it was removed.
+  /// The final GP's posterior mean at every reading: in-sample at the kept ones (y - sigma_n^2
+  /// alpha, the reading and its neighbours' prediction weighed by the model's noise), the
+  /// prediction from the kept readings at the removed ones (as predicted_db). Empty when untested.
+  Eigen::VectorXd fitted_db;
   gp::Hyperparameters first_fit, final_fit;
   /// sigma_n rescaled to the readings kept: sigma_n sqrt(mean of alpha_i^2 / P_ii over them), the
   /// variance of their in-sample residuals (sigma_n^2 alpha_i) against the model's (sigma_n^4 P_ii).

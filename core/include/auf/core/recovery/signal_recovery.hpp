@@ -84,6 +84,17 @@ struct SignalRecoveryParams {
   /// 0.69 -> 0.61, the lost-recovered database's KNN error 1.87 -> 1.72 m and 1.82 -> 1.69 m (the
   /// log-distance mean alone: 4.18 / 3.53 dB, 1.77 / 1.73 m).
   gp::MeanFunction mean = gp::MeanFunction::kConstant;
+  /// After (b): each lost reading recovered from the other band (and not flagged) takes (b)'s
+  /// posterior mean there instead (AbnormalDetection::fitted_db), which weighs the band
+  /// difference's estimate against what the same band's readings around it say. The SVR's value
+  /// carries the heard band's fading and both bands' small-scale multipath, which no smooth
+  /// band-difference model can remove (about 4 dB in the simulated world); the GP's neighbours
+  /// share none of that. Off: the paper's recovery alone (and what the authors' recoverK.csv
+  /// holds). The refined values replace the recovered ones in `after_lost` too. Measured, RMSE
+  /// against the clean signal: peer data 2.97 -> 2.08 dB (300 scans, seed 1) and 2.52 -> 1.42 dB
+  /// (1000 scans), flags unchanged, maps 0.01 dB better; default scenario 4.52 -> 3.41 dB (3F)
+  /// and 4.35 -> 3.23 dB (6F), maps within 0.02 dB, lost-recovered KNN within 0.02 m.
+  bool refine_lost = false;
   std::shared_ptr<const gp::WallCrossings> walls;  ///< The floor's walls, for kMultiWall.
   int threads = 1;
   void Validate() const;
@@ -111,9 +122,10 @@ struct StageTimes {
 };
 
 struct SignalRecoveryResult {
-  FingerprintDatabase after_lost;              ///< After (a).
+  FingerprintDatabase after_lost;              ///< After (a) (and refine_lost).
   FingerprintDatabase recovered;               ///< After (c): the fingerprint database.
   LostRecoveryReport lost;
+  std::size_t lost_refined = 0;                ///< Recovered lost readings refined by (b)'s GP.
   std::vector<DetectionTask> detection;
   std::vector<DayShift> shifts;                ///< With a previous database.
   std::vector<std::size_t> resurvey_locations; ///< Without one: locations with an abnormal cell.
