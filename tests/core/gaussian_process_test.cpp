@@ -353,6 +353,9 @@ TEST(WallCrossings, CountsEachWallOnceWhateverItsThickness) {
   EXPECT_EQ(walls.Count({5.02, 1}, {12, 1}), 1); // from inside a wall: that one does not count
   EXPECT_EQ(walls.Count({1, 1}, {10.2, 1}), 1);  // nor the one the end lies in
   EXPECT_EQ(walls.Count({-30, 1}, {7, 1}), 1);   // outside the grid: nothing there
+  EXPECT_EQ(walls.Count({-1e12, 1}, {1e12, 1}), 3);  // clipped to the grid: no endless traversal
+  EXPECT_EQ(walls.Count({-5, 20}, {25, 20}), 0);     // wholly outside
+  EXPECT_EQ(walls.Count({5.05, -3}, {5.05, 2}), 0);  // entering the grid inside a wall, ending in it
   EXPECT_EQ(walls.Count({1, 1}, {1, 1}), 0);
   EXPECT_EQ(walls.Count({1, std::numeric_limits<double>::quiet_NaN()}, {7, 1}), 0);
   // A rotated, shifted grid: the same walls in its own frame.

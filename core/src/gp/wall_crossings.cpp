@@ -1,5 +1,6 @@
 #include "auf/core/gp/wall_crossings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -26,7 +27,30 @@ int WallCrossings::Count(const Point2d& from_m, const Point2d& to_m) const {
     const Point2d d = p - origin_.position_m;
     return Point2d((c * d.x() + s * d.y()) / resolution_m_, (-s * d.x() + c * d.y()) / resolution_m_);
   };
-  const Point2d a = local(from_m), b = local(to_m);
+  Point2d a = local(from_m), b = local(to_m);
+  // Clipped to the grid (Liang-Barsky), so the traversal is at most width + height cells long
+  // whatever the points.
+  double t0 = 0, t1 = 1;
+  const Point2d d = b - a;
+  const double low[2] = {0, 0}, high[2] = {static_cast<double>(width_), static_cast<double>(height_)};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (d(axis) == 0) {
+      if (a(axis) < low[axis] || a(axis) >= high[axis]) return 0;
+      continue;
+    }
+    double enter = (low[axis] - a(axis)) / d(axis), leave = (high[axis] - a(axis)) / d(axis);
+    if (enter > leave) std::swap(enter, leave);
+    t0 = std::max(t0, enter);
+    t1 = std::min(t1, leave);
+  }
+  if (t0 >= t1) return 0;
+  const bool start_inside = t0 == 0, end_inside = t1 == 1;
+  auto inside = [&](const Point2d& p) {
+    return Point2d(std::clamp(p.x(), 0.0, std::nextafter(high[0], 0.0)), std::clamp(p.y(), 0.0, std::nextafter(high[1], 0.0)));
+  };
+  const Point2d clipped_a = inside(a + t0 * d), clipped_b = inside(a + t1 * d);
+  a = clipped_a;
+  b = clipped_b;
   long col = static_cast<long>(std::floor(a.x())), row = static_cast<long>(std::floor(a.y()));
   const long end_col = static_cast<long>(std::floor(b.x())), end_row = static_cast<long>(std::floor(b.y()));
   const double dx = b.x() - a.x(), dy = b.y() - a.y();
@@ -38,9 +62,11 @@ int WallCrossings::Count(const Point2d& from_m, const Point2d& to_m) const {
   double next_col = dx != 0 ? ((dx > 0 ? static_cast<double>(col + 1) : static_cast<double>(col)) - a.x()) / dx : kInf;
   double next_row = dy != 0 ? ((dy > 0 ? static_cast<double>(row + 1) : static_cast<double>(row)) - a.y()) / dy : kInf;
   const long steps = std::abs(end_col - col) + std::abs(end_row - row);
-  bool in_wall = Wall(col, row);  // the start's own run does not count
-  bool counted_run = false;       // the current run was counted
-  int walls = 0;
+  // The start's own run does not count; where the segment enters the grid from outside, a wall at
+  // the edge is crossed.
+  bool in_wall = Wall(col, row);
+  bool counted_run = in_wall && !start_inside;  // the current run was counted
+  int walls = counted_run ? 1 : 0;
   for (long k = 0; k < steps; ++k) {
     if (next_col < next_row) {
       col += step_col;
@@ -58,7 +84,7 @@ int WallCrossings::Count(const Point2d& from_m, const Point2d& to_m) const {
     }
     in_wall = wall;
   }
-  if (in_wall && counted_run) --walls;  // the end's own run does not count
+  if (in_wall && counted_run && end_inside) --walls;  // the end's own run does not count
   return walls;
 }
 
