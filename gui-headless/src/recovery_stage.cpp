@@ -290,7 +290,7 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   recovery_params.mean = gp::MeanFunction::kMultiWall;
   recovery_params.walls = std::make_shared<const gp::WallCrossings>(floor.map);
   // Lost readings: the band difference's estimate, then (b)'s GP weighs it against the band's
-  // own readings around it (lost RMSE 4.52 -> 3.41 dB on 3F, 4.35 -> 3.23 dB on 6F).
+  // own readings around it (lost RMSE 4.54 -> 3.55 dB on 3F, 4.37 -> 3.23 dB on 6F).
   recovery_params.refine_lost = true;
   double recovery_s = 0, map_s = 0;
 

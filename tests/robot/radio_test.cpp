@@ -271,8 +271,8 @@ TEST(Scanner, LossAbnormalAndStaleSharesFollowTheParameters) {
     abnormal += t.abnormal_offset_db != 0.0 ? 1 : 0;
     stale += t.stale ? 1 : 0;
   }
-  EXPECT_NEAR(static_cast<double>(drops[0]) / readings[0], 0.20, 0.02);
-  EXPECT_NEAR(static_cast<double>(drops[1]) / readings[1], 0.06, 0.015);
+  EXPECT_NEAR(static_cast<double>(drops[0]) / readings[0], RadioParams{}.band[0].random_loss_probability, 0.02);
+  EXPECT_NEAR(static_cast<double>(drops[1]) / readings[1], RadioParams{}.band[1].random_loss_probability, 0.015);
   EXPECT_NEAR(static_cast<double>(abnormal) / truth.size(), 0.03, 0.012);
   EXPECT_NEAR(static_cast<double>(stale) / truth.size(), 0.05 * 0.85, 0.015);
   // Far away, readings fall below sensitivity.

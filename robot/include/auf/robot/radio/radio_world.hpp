@@ -33,9 +33,12 @@ struct BandRadioParams {
   double sensitivity_dbm = -95.0;      ///< Weakest reported reading (phone chipsets: -95 / -92).
   double detection_width_db = 1.5;     ///< Logistic width of the detection probability near sensitivity.
   /// Probability that a reading above sensitivity is still missed (the scan dwelled too short on
-  /// its channel, an obstruction, a busy channel). Higher on 2.4 GHz, as in the AuF robot data
-  /// (P(2.4 lost | 5 heard) 0.22-0.31 vs P(5 lost | 2.4 heard) 0.02-0.15).
-  double random_loss_probability = 0.2;
+  /// its channel, an obstruction, a busy channel). Higher on 2.4 GHz, as in the AuF robot data:
+  /// P(2.4 lost | 5 heard) 0.23-0.27 over its five surveys (0.26 pooled), P(5 lost | 2.4 heard)
+  /// 0.02-0.13. 0.25 on 2.4 GHz gives the simulated floor survey 0.26 (0.20 gave 0.21, below the
+  /// data's range); on 5 GHz the floor-wide survey also loses readings below sensitivity where 2.4
+  /// GHz still arrives, which the authors' two small sites hardly have.
+  double random_loss_probability = 0.25;
 };
 
 struct RadioParams {
@@ -43,7 +46,7 @@ struct RadioParams {
   /// EIRP is allowed there); with the higher path and wall losses 5 GHz still arrives 7-9 dB weaker
   /// on average over an office floor, as the AuF robot data shows (2.4 GHz 5-11 dB stronger).
   std::array<BandRadioParams, 2> band = {
-      BandRadioParams{2.437, 17.0, 3.0, {12.0, 3.0, 2.0}, -95.0, 1.5, 0.20},
+      BandRadioParams{2.437, 17.0, 3.0, {12.0, 3.0, 2.0}, -95.0, 1.5, 0.25},
       BandRadioParams{5.25, 20.0, 3.0, {15.0, 4.0, 3.0}, -92.0, 1.5, 0.06}};
   double ap_height_m = 2.8;              ///< Used when an AP has no height.
   double receiver_height_m = 1.0;        ///< Phone on the robot / in a hand.
