@@ -96,6 +96,46 @@ TEST(AbnormalDetection, FindsInjectedOutliersWithFixedHyperparameters) {
   EXPECT_GE(static_cast<double>(hits) / static_cast<double>(injected), 0.9);
 }
 
+TEST(AbnormalDetection, MedianNearestNeighbourDistance) {
+  std::vector<Point2d> lattice;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 4; ++j) lattice.emplace_back(1.5 * i, 0.8 * j);  // lanes 0.8 m apart
+  }
+  EXPECT_DOUBLE_EQ(MedianNearestNeighbourDistance(lattice), 0.8);
+  lattice.emplace_back(0.1, 0.0);  // a duplicate-ish reading: one nearer pair
+  EXPECT_DOUBLE_EQ(MedianNearestNeighbourDistance(lattice), 0.8);
+  EXPECT_EQ(MedianNearestNeighbourDistance({Point2d(1, 1)}), 0.0);
+  EXPECT_EQ(MedianNearestNeighbourDistance({Point2d(1, 1), Point2d(1, 1)}), 0.0);
+}
+
+// Sparse readings (40 in 20 x 12 m, about 1.5 m apart, as the peer's 128- and 300-scan surveys):
+// unbounded, some first fits take a length scale near the spacing and explain outliers as signal;
+// bounded at two spacings they do not, and more outliers are found at the same precision.
+TEST(AbnormalDetection, LengthScaleNoShorterThanTwoSpacingsFindsMoreOutliersInSparseReadings) {
+  AbnormalDetectionParams unbounded, bounded;
+  unbounded.min_length_scale_spacings = 0;
+  std::size_t hits[2] = {0, 0}, flags[2] = {0, 0}, injected = 0;
+  for (int draw = 0; draw < 24; ++draw) {
+    Rng rng(static_cast<std::uint64_t>(100 + draw));
+    const Readings r = Simulate(40, 0.1, rng);
+    injected += r.outliers.size();
+    const double spacing = MedianNearestNeighbourDistance(r.x);
+    for (int k = 0; k < 2; ++k) {
+      const AbnormalDetection d = DetectAbnormal(r.x, r.y, k ? bounded : unbounded);
+      if (k) {
+        EXPECT_GE(d.first_fit.length_scale_m, 2 * spacing * (1 - 1e-9)) << draw;
+      }
+      flags[k] += d.abnormal.size();
+      for (const std::size_t i : d.abnormal) hits[k] += r.outliers.count(i);
+    }
+  }
+  // 57 against 63 of 107 injected outliers, every flag right either way.
+  RecordProperty("hits", std::to_string(hits[0]) + " -> " + std::to_string(hits[1]) + " of " + std::to_string(injected));
+  EXPECT_GE(hits[1], hits[0] + 4);
+  EXPECT_GE(static_cast<double>(hits[1]) / static_cast<double>(flags[1]), 0.95);
+  EXPECT_GE(static_cast<double>(hits[0]) / static_cast<double>(flags[0]), 0.95);
+}
+
 TEST(AbnormalDetection, RelativeRuleScalesTheKernelWithTheSpreadOfTheReadingsKept) {
   // The peer's rule (scikit-learn's normalize_y under fixed hyperparameters): sigma_f and sigma_n
   // follow the spread of the readings kept. A common scale leaves the posterior mean as it is, so

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -19,6 +20,8 @@ void AbnormalDetectionParams::Validate() const {
   require(threshold > 0, "threshold", threshold, "must be > 0");
   require(max_remove_fraction >= 0 && max_remove_fraction < 1, "max_remove_fraction", max_remove_fraction,
           "must be in [0, 1)");
+  require(min_length_scale_spacings >= 0 && std::isfinite(min_length_scale_spacings), "min_length_scale_spacings",
+          min_length_scale_spacings, "must be finite and >= 0");
   require(min_readings >= 3, "min_readings", min_readings, "must be >= 3");
   fit.Validate();
 }
@@ -93,6 +96,35 @@ class KeptInverse {
 
 }  // namespace
 
+double MedianNearestNeighbourDistance(const std::vector<Point2d>& x_m) {
+  if (x_m.size() < 2) return 0;
+  // A sweep along x: a candidate further in x than the best so far cannot be nearer.
+  std::vector<std::size_t> order(x_m.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return x_m[a].x() < x_m[b].x() || (x_m[a].x() == x_m[b].x() && a < b);
+  });
+  std::vector<double> nearest(x_m.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Point2d& p = x_m[order[k]];
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = k + 1; j < order.size(); ++j) {
+      const double dx = x_m[order[j]].x() - p.x();
+      if (dx * dx >= best) break;
+      best = std::min(best, (x_m[order[j]] - p).squaredNorm());
+    }
+    for (std::size_t j = k; j-- > 0;) {
+      const double dx = p.x() - x_m[order[j]].x();
+      if (dx * dx >= best) break;
+      best = std::min(best, (x_m[order[j]] - p).squaredNorm());
+    }
+    nearest[k] = std::sqrt(best);
+  }
+  const auto middle = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+  std::nth_element(nearest.begin(), middle, nearest.end());
+  return *middle;
+}
+
 AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db,
                                  const AbnormalDetectionParams& params) {
   params.Validate();
@@ -102,7 +134,14 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
                      "= " + std::to_string(y_db.size()) + " for " + std::to_string(x_m.size()) + " locations");
   }
   if (y_db.size() < params.min_readings) return out;
-  const gp::HyperparameterFit first = gp::FitHyperparameters(x_m, y_db, params.fit);  // checks the values
+  // The length scale's lower bound: no shorter than min_length_scale_spacings readings' spacings.
+  gp::FitParams fit_params = params.fit;
+  if (params.min_length_scale_spacings > 0) {
+    const double floor_m = params.min_length_scale_spacings * MedianNearestNeighbourDistance(x_m);
+    fit_params.length_scale_min_m =
+        std::min(std::max(fit_params.length_scale_min_m, floor_m), 0.5 * fit_params.length_scale_max_m);
+  }
+  const gp::HyperparameterFit first = gp::FitHyperparameters(x_m, y_db, fit_params);  // checks the values
   out.tested = true;
   out.fits = 1;
   out.first_fit = first.hyperparameters;
@@ -150,7 +189,7 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   // ML-II on the readings kept (warm-started), then the factor of K^-1 over them, zeros elsewhere.
   auto refit_on_kept = [&]() {
     collect_kept();
-    gp::FitParams warm = params.fit;
+    gp::FitParams warm = fit_params;
     warm.initial = hyper;
     warm.restarts = 0;
     hyper = gp::FitHyperparameters(kept_x, kept_y, warm).hyperparameters;

@@ -54,6 +54,15 @@ struct AbnormalDetectionParams {
   double max_remove_fraction = 0.2;  ///< At most this share of the readings is removed (rounded up).
   int min_readings = 8;              ///< Fewer readings: no test (a GP needs support).
   RefitRule refit = RefitRule::kFixed;
+  /// ML-II's length scale is at least this many times the readings' median nearest-neighbour
+  /// distance (0 = only fit.length_scale_min_m): a shorter one cannot be told from noise at that
+  /// spacing, and with it the GP explains single readings, outliers among them, as signal. Peer
+  /// data, 300 scans (five seeds), the first fits of tasks with missed 12-23 dB outliers had
+  /// length scales of 1.25-1.35 m at 1.3 m spacing; recall 0.888 -> 0.904 at 2 (precision 0.941
+  /// -> 0.942, maps 1.26 / 1.51 -> 1.20 / 1.49 dB), 0.912 at 3 (precision 0.926), 0.920 at 4
+  /// (0.892); 128 scans recall 0.61 -> 0.75; 1000 scans (0.35 m spacing) and the default
+  /// scenario unchanged.
+  double min_length_scale_spacings = 2.0;
   /// The first fit (and the re-optimisations): extra starts only when the first ends on a bound
   /// or does not converge (on the peer's data they never changed a flag), and ML-II on the
   /// composite likelihood of spatially compact blocks of at most 100 readings. Peer data, 3000
@@ -90,6 +99,9 @@ struct AbnormalDetection {
   bool cap_hit = false;                  ///< Stopped by max_remove_fraction.
   bool tested = false;                   ///< False: fewer than min_readings.
 };
+
+/// The median over the points of the distance to the nearest other point (0 for fewer than two).
+double MedianNearestNeighbourDistance(const std::vector<Point2d>& x_m);
 
 /// Runs the largest-normalised-residual loop on readings `y_db` at `x_m`. \throws InputError
 /// for non-finite input (naming the index), ConfigError for bad params.
