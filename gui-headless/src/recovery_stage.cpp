@@ -217,8 +217,9 @@ void WriteRecoveryMaps(RunWriter& writer, const std::string& name, const ApTable
                          {"lost_recovery", values(map_of(result.after_lost, false))},
                          {"abnormal_recovery", values(mean_of(final_map))}};
   if (baseline) maps["baseline"] = values(mean_of(*baseline));
-  const nlohmann::json doc = {
-      {"ap", aps[ap].name}, {"band", std::string(BandName(band))}, {"grid_m", grid}, {"maps", maps}, {"points", points}};
+  const nlohmann::json doc = {{"ap", aps[ap].name},   {"band", std::string(BandName(band))},
+                              {"grid_m", grid},        {"maps", maps},
+                              {"points", points},      {"lost_refined", result.lost_refined > 0}};
   WriteFileAtomically(writer.staging_dir() / "floors" / (name + "_recovery_maps.json"), doc.dump() + "\n");
 }
 

@@ -89,7 +89,11 @@ void AddRecoveryFigures(const RunFolder& run, const std::vector<StoredFloor>& fl
     lost.push_back(panel("without_recovery", "measured only",
                          {Points(points["measured"], "measured", blue, 1.2)}, "gpmap-no-recovery"));
     lost.push_back(panel("lost_recovery", "lost recovered",
-                         {Points(points["lost_recovered"], "recovered (other band)", green, 1.6)}, "gpmap-lost-recovery"));
+                         {Points(points["lost_recovered"],
+                                 doc.value("lost_refined", false) ? "recovered + GP-refined"
+                                                                  : "recovered (other band)",
+                                 green, 1.6)},
+                         "gpmap-lost-recovery"));
     abnormal.push_back(panel("lost_recovery", "before abnormal recovery",
                              {Points(points["abnormal"], "abnormal (flagged)", vermilion, 5.0)},
                              "gpmap-before-abnormal"));

@@ -516,6 +516,8 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
     const std::string r = std::string("recovery.") + floor;
     EXPECT_GT(run.metrics.Get(r + ".survey_scans").value_or(0), 500);
     EXPECT_GT(run.metrics.Get(r + ".lost_recovered").value_or(0), 100);
+    // Refined by the detection GP: all but the flagged ones.
+    EXPECT_GT(run.metrics.Get(r + ".lost_refined").value_or(0), 0.8 * run.metrics.Get(r + ".lost_recovered").value_or(0));
     // Measured on the simulated world (issue 7 targets 3.5 dB, 0.85 and 0.9; not met yet): hold
     // the present level so a regression shows.
     EXPECT_LT(run.metrics.Get(r + ".lost_rmse_db").value_or(99), 5.5);

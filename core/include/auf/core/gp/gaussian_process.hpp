@@ -4,9 +4,10 @@
 /// for Machine Learning, 2006, ch. 2 and 5): a squared-exponential kernel
 ///   k(x, x') = sigma_f^2 exp(-|x - x'|^2 / (2 l^2)),  plus noise sigma_n^2 on the diagonal,
 /// over a mean function fitted first by least squares (a constant; a + b log10(distance to the
-/// AP) for a log-distance path loss; or that plus c per wall crossed, the multi-wall model), with the hyperparameters chosen by maximising the log
-/// marginal likelihood (ML-II) with its analytic gradient, by L-BFGS-B (LBFGSpp) over the log
-/// parameters within bounds, from a few deterministic starting points.
+/// AP) for a log-distance path loss; or that plus c per wall crossed, the multi-wall model), with
+/// the hyperparameters chosen by maximising the log marginal likelihood (ML-II) with its analytic
+/// gradient, by L-BFGS-B (LBFGSpp) over the log parameters within bounds, from a few
+/// deterministic starting points.
 ///
 /// The paper's abnormal-signal test, fingerprint map and Bayes localization all use this model.
 

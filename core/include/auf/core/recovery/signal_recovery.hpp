@@ -79,11 +79,13 @@ struct SignalRecoveryParams {
   /// normalize_y) have it. kLogDistance: a + b log10(d), the path loss. kMultiWall: that plus a
   /// loss per wall of `walls` between the AP and the reading (the log-distance mean without
   /// them). The GP then models only what the propagation model leaves; on the default scenario
-  /// (`auf demo --recovery`, before its 2.4 GHz loss calibration) the multi-wall mean gave map RMSE 4.52 -> 4.00 dB (3F) and 3.68 ->
-  /// 3.45 dB (6F), abnormal precision 0.37 -> 0.41 and 0.51 -> 0.56 at recall 0.58 -> 0.55 and
-  /// 0.69 -> 0.61, the lost-recovered database's KNN error 1.87 -> 1.72 m and 1.82 -> 1.69 m (the
-  /// log-distance mean alone: 4.18 / 3.53 dB, 1.77 / 1.73 m).
+  /// (`auf demo --recovery`, before its 2.4 GHz loss calibration) the multi-wall mean gave map
+  /// RMSE 4.52 -> 4.00 dB (3F) and 3.68 -> 3.45 dB (6F), abnormal precision 0.37 -> 0.41 and
+  /// 0.51 -> 0.56 at recall 0.58 -> 0.55 and 0.69 -> 0.61, the lost-recovered database's KNN
+  /// error 1.87 -> 1.72 m and 1.82 -> 1.69 m (the log-distance mean alone: 4.18 / 3.53 dB, 1.77 /
+  /// 1.73 m).
   gp::MeanFunction mean = gp::MeanFunction::kConstant;
+  std::shared_ptr<const gp::WallCrossings> walls;  ///< The floor's walls, for kMultiWall.
   /// After (b): each lost reading recovered from the other band (and not flagged) takes (b)'s
   /// posterior mean there instead (AbnormalDetection::fitted_db), which weighs the band
   /// difference's estimate against what the same band's readings around it say. The SVR's value
@@ -96,7 +98,6 @@ struct SignalRecoveryParams {
   /// loss calibration) 4.52 -> 3.41 dB (3F) and 4.35 -> 3.23 dB (6F), maps within 0.02 dB,
   /// lost-recovered KNN within 0.02 m.
   bool refine_lost = false;
-  std::shared_ptr<const gp::WallCrossings> walls;  ///< The floor's walls, for kMultiWall.
   int threads = 1;
   void Validate() const;
 };
