@@ -371,9 +371,11 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
   CheckInputs(x_m, y_db);
   // The mean function first, then ML-II on its residuals.
   HyperparameterFit fit;
-  fit.mean = FitMean(x_m, y_db, params);
+  // The readings' features once (a wall count is a ray through the map), for the fit and the residuals.
+  const Eigen::MatrixX2d features = MeanFeatures(FitMeanTemplate(params), x_m);
+  fit.mean = FitMeanOnFeatures(features, y_db, params);
   Eigen::VectorXd residual(y_db.size());
-  for (Eigen::Index i = 0; i < y_db.size(); ++i) residual(i) = y_db(i) - fit.mean.At(x_m[static_cast<std::size_t>(i)]);
+  for (Eigen::Index i = 0; i < y_db.size(); ++i) residual(i) = y_db(i) - fit.mean.AtFeatures(features.row(i).transpose());
   const Eigen::Vector3d lower(std::log(params.signal_sigma_min_db), std::log(params.length_scale_min_m),
                               std::log(params.noise_sigma_min_db));
   const Eigen::Vector3d upper(std::log(params.signal_sigma_max_db), std::log(params.length_scale_max_m),
@@ -526,6 +528,12 @@ Eigen::Vector2d MeanModel::Features(const Point2d& x) const {
   return {h, w};
 }
 
+Eigen::MatrixX2d MeanFeatures(const MeanModel& shape, const std::vector<Point2d>& x_m) {
+  Eigen::MatrixX2d features(static_cast<Eigen::Index>(x_m.size()), 2);
+  for (std::size_t i = 0; i < x_m.size(); ++i) features.row(static_cast<Eigen::Index>(i)) = shape.Features(x_m[i]).transpose();
+  return features;
+}
+
 MeanModel FitMeanTemplate(const FitParams& params) {
   MeanModel mean;
   mean.kind = params.mean;
@@ -571,10 +579,7 @@ MeanModel FitMeanOnFeatures(const Eigen::MatrixX2d& features, const Eigen::Vecto
 }
 
 MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
-  const MeanModel shape = FitMeanTemplate(params);
-  Eigen::MatrixX2d features(static_cast<Eigen::Index>(x_m.size()), 2);
-  for (std::size_t i = 0; i < x_m.size(); ++i) features.row(static_cast<Eigen::Index>(i)) = shape.Features(x_m[i]).transpose();
-  return FitMeanOnFeatures(features, y_db, params);
+  return FitMeanOnFeatures(MeanFeatures(FitMeanTemplate(params), x_m), y_db, params);
 }
 
 namespace {

@@ -10,7 +10,12 @@
 namespace auf::gp {
 
 WallCrossings::WallCrossings(const OccupancyGrid& grid, int occupied_percent)
-    : width_(grid.width_cells()), height_(grid.height_cells()), resolution_m_(grid.resolution_m()), origin_(grid.origin()) {
+    : width_(grid.width_cells()),
+      height_(grid.height_cells()),
+      resolution_m_(grid.resolution_m()),
+      origin_(grid.origin()),
+      cos_yaw_(std::cos(grid.origin().yaw_rad)),
+      sin_yaw_(std::sin(grid.origin().yaw_rad)) {
   if (grid.empty()) throw ConfigError("gp::WallCrossings: the occupancy grid is empty");
   if (occupied_percent < 1 || occupied_percent > 100) {
     throw ConfigError("gp::WallCrossings: occupied_percent = " + std::to_string(occupied_percent) + ": must be in [1, 100]");
@@ -22,7 +27,7 @@ WallCrossings::WallCrossings(const OccupancyGrid& grid, int occupied_percent)
 int WallCrossings::Count(const Point2d& from_m, const Point2d& to_m) const {
   if (!from_m.allFinite() || !to_m.allFinite()) return 0;
   // Into cell units of the grid's frame.
-  const double c = std::cos(origin_.yaw_rad), s = std::sin(origin_.yaw_rad);
+  const double c = cos_yaw_, s = sin_yaw_;
   auto local = [&](const Point2d& p) {
     const Point2d d = p - origin_.position_m;
     return Point2d((c * d.x() + s * d.y()) / resolution_m_, (-s * d.x() + c * d.y()) / resolution_m_);

@@ -151,16 +151,10 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
 
   // The mean function's basis: a + b h(x) + c w(x), h the log-distance and w the walls crossed
   // (zero where the mean function has them not); column 0 holds the readings.
-  const gp::MeanModel shape = gp::FitMeanTemplate(params.fit);
   Eigen::MatrixXd basis(static_cast<Eigen::Index>(n), 4);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
-    const Eigen::Vector2d features = shape.Features(x_m[i]);
-    basis(k, 0) = y_db(k);
-    basis(k, 1) = 1.0;
-    basis(k, 2) = features(0);
-    basis(k, 3) = features(1);
-  }
+  basis.col(0) = y_db;
+  basis.col(1).setOnes();
+  basis.rightCols<2>() = gp::MeanFeatures(gp::FitMeanTemplate(params.fit), x_m);
   std::vector<bool> kept(n, true);
   std::size_t kept_count = n;
   KeptInverse inverse(InverseFactor(x_m, hyper), basis, cap + 1);

@@ -121,6 +121,8 @@ MeanModel FitMean(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, 
 MeanModel FitMeanOnFeatures(const Eigen::MatrixX2d& features, const Eigen::VectorXd& y_db, const FitParams& params);
 /// A mean model of params' kind and geometry with zero coefficients (for its Features()).
 MeanModel FitMeanTemplate(const FitParams& params);
+/// MeanModel::Features of each point, a row each.
+Eigen::MatrixX2d MeanFeatures(const MeanModel& shape, const std::vector<Point2d>& x_m);
 
 /// The composite likelihood's blocks of at most `m` readings (indices into `x_m`, ascending in
 /// each block), B = ceil(n / m) of them. kInterleaved: reading i into block i mod B. kSpatial:

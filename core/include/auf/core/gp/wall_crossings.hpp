@@ -37,6 +37,7 @@ class WallCrossings {
   int width_ = 0, height_ = 0;
   double resolution_m_ = 0;
   Pose2d origin_;
+  double cos_yaw_ = 1, sin_yaw_ = 0;  ///< Of the origin's yaw (once, not per segment).
   std::vector<std::uint8_t> wall_;
 };
 
