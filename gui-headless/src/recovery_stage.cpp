@@ -293,6 +293,10 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   // Lost readings: the band difference's estimate, then (b)'s GP weighs it against the band's
   // own readings around it (lost RMSE 4.54 -> 3.55 dB on 3F, 4.37 -> 3.23 dB on 6F).
   recovery_params.refine_lost = true;
+  // A weak fill where (b)'s GP says the AP is heard was a random loss on both bands, not the
+  // AP out of range: it keeps no value (map RMSE 4.25 -> 3.27 dB on 3F, 3.64 -> 2.93 dB on 6F,
+  // seed 1; SignalRecoveryParams::weak_in_range).
+  recovery_params.weak_in_range = true;
   double recovery_s = 0, map_s = 0;
 
   // Day 0: the AuF survey without sojourn and stages (a)-(d).
@@ -319,6 +323,7 @@ void RecoverFloor(RunWriter& writer, const std::string& name, const Floor& floor
   metrics.Set(r + ".lost_recovered", static_cast<double>(result.lost.recovered));
   metrics.Set(r + ".lost_refined", static_cast<double>(result.lost_refined));
   metrics.Set(r + ".filled_weak", static_cast<double>(result.lost.filled_weak));
+  metrics.Set(r + ".weak_in_range", static_cast<double>(result.weak_in_range));
   SetScore(metrics, r, ScoreDay(run.truth, input.survey, result, result.recovered));
   metrics.Set(r + ".resurvey_points", static_cast<double>(result.resurvey_locations.size()));
   SetIfFinite(metrics, "gpmap." + name + ".before_resurvey_rmse_db", MapRmseDb(result.map, world, ap_count, 0));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "auf/core/error.hpp"
@@ -45,9 +46,8 @@ Quality Score(const AbnormalDetection& d, const std::set<std::size_t>& truth) {
           truth.empty() ? 1.0 : static_cast<double>(hits) / static_cast<double>(truth.size())};
 }
 
-// The predictions at the removed readings equal a fresh GP's with the final hyperparameters on
-// the readings kept.
-void ExpectPredictionsOfAFreshPosterior(const Readings& r, const AbnormalDetection& d, double tolerance_db) {
+// A GP with the final hyperparameters on the readings the detection kept.
+gp::GaussianProcess FreshPosterior(const Readings& r, const AbnormalDetection& d) {
   std::vector<Point2d> kept_x;
   std::vector<double> kept_y;
   const std::set<std::size_t> removed(d.abnormal.begin(), d.abnormal.end());
@@ -56,9 +56,15 @@ void ExpectPredictionsOfAFreshPosterior(const Readings& r, const AbnormalDetecti
     kept_x.push_back(r.x[i]);
     kept_y.push_back(r.y(static_cast<Eigen::Index>(i)));
   }
-  const gp::GaussianProcess fresh = gp::GaussianProcess::WithHyperparameters(
+  return gp::GaussianProcess::WithHyperparameters(
       kept_x, Eigen::Map<const Eigen::VectorXd>(kept_y.data(), static_cast<Eigen::Index>(kept_y.size())), d.final_fit,
       gp::FitParams{});
+}
+
+// The predictions at the removed readings equal a fresh GP's with the final hyperparameters on
+// the readings kept.
+void ExpectPredictionsOfAFreshPosterior(const Readings& r, const AbnormalDetection& d, double tolerance_db) {
+  const gp::GaussianProcess fresh = FreshPosterior(r, d);
   for (std::size_t k = 0; k < d.abnormal.size(); ++k) {
     EXPECT_NEAR(d.predicted_db[k], fresh.Predict(r.x[d.abnormal[k]]).mean_db, tolerance_db);
   }
@@ -193,6 +199,59 @@ TEST(AbnormalDetection, RemovalUpdateEqualsAFreshPosterior) {
   const AbnormalDetection d = DetectAbnormal(r.x, r.y, AbnormalDetectionParams{});
   ASSERT_FALSE(d.abnormal.empty());
   ExpectPredictionsOfAFreshPosterior(r, d, 1e-7);
+}
+
+// The heard query: at each point, the posterior mean of a fresh GP on the readings kept, and
+// "heard" where that mean clears the floor by z predictive deviations of a reading (latent and
+// noise) and the latent variance is at most half the prior's. Points run from inside the
+// readings (20 x 12 m) to 20 m beyond, where the latent variance is the prior's; the floor is
+// the median bound of the supported points, so that both tests decide some points. Under the
+// relative rule the deviations scale with the kept spread.
+TEST(AbnormalDetection, HeardQueryIsTheFreshPosteriorsPredictiveBound) {
+  Rng rng(4);
+  const Readings r = Simulate(150, 0.08, rng);
+  HeardQuery query;
+  for (int k = 0; k <= 60; ++k) query.points_m.emplace_back(10.0 + 0.5 * k, 6.0);
+  for (const RefitRule rule : {RefitRule::kFixed, RefitRule::kFixedRelative}) {
+    AbnormalDetectionParams params;
+    params.refit = rule;
+    const AbnormalDetection probe = DetectAbnormal(r.x, r.y, params);  // the query changes no flag
+    ASSERT_FALSE(probe.abnormal.empty());
+    const gp::GaussianProcess fresh = FreshPosterior(r, probe);
+    const double sf2 = probe.final_fit.signal_sigma_db * probe.final_fit.signal_sigma_db;
+    std::vector<gp::Prediction> predictions;
+    std::vector<double> supported_bounds;
+    for (const Point2d& p : query.points_m) {
+      predictions.push_back(fresh.Predict(p));
+      const double bound = predictions.back().mean_db - 1.96 * std::sqrt(predictions.back().reading_variance_db2);
+      if (predictions.back().variance_db2 <= 0.5 * sf2) supported_bounds.push_back(bound);
+    }
+    ASSERT_GE(supported_bounds.size(), 10u);
+    ASSERT_LE(supported_bounds.size(), query.points_m.size() - 10);
+    std::nth_element(supported_bounds.begin(), supported_bounds.begin() + static_cast<std::ptrdiff_t>(supported_bounds.size() / 2),
+                     supported_bounds.end());
+    query.floor_dbm = supported_bounds[supported_bounds.size() / 2] + 1e-3;
+    const AbnormalDetection d = DetectAbnormal(r.x, r.y, params, query);
+    EXPECT_EQ(d.abnormal, probe.abnormal);
+    ASSERT_EQ(d.query_heard.size(), query.points_m.size());
+    ASSERT_EQ(d.query_mean_db.size(), static_cast<Eigen::Index>(query.points_m.size()));
+    std::size_t heard = 0;
+    for (std::size_t j = 0; j < query.points_m.size(); ++j) {
+      const gp::Prediction& p = predictions[j];
+      EXPECT_NEAR(d.query_mean_db(static_cast<Eigen::Index>(j)), p.mean_db, 1e-7) << j;
+      const double bound = p.mean_db - 1.96 * std::sqrt(p.reading_variance_db2);
+      const double latent_share = p.variance_db2 / sf2;
+      if (std::abs(bound - query.floor_dbm) > 1e-6 && std::abs(latent_share - 0.5) > 1e-6) {
+        EXPECT_EQ(d.query_heard[j], bound > query.floor_dbm && latent_share <= 0.5) << "point " << j << ": bound " << bound;
+      }
+      heard += d.query_heard[j];
+    }
+    EXPECT_GE(heard, supported_bounds.size() / 2 - 1);
+    EXPECT_LE(heard, supported_bounds.size() / 2 + 1);
+  }
+  EXPECT_THROW(DetectAbnormal(r.x, r.y, AbnormalDetectionParams{},
+                              HeardQuery{{Point2d(1, 1)}, std::numeric_limits<double>::quiet_NaN(), 1.96, 0.5}),
+               ConfigError);
 }
 
 TEST(AbnormalDetection, ReoptimisingAfterEveryRemovalPeelsNormalReadings) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -388,6 +389,66 @@ TEST(SignalRecovery, TheMultiWallMeanFollowsTheWallsOfAPlacedAp) {
   const FingerprintMap a = RecoverSignals(input, no_walls).map, b = RecoverSignals(input, log_distance).map;
   for (std::size_t g = 0; g < input.grid_m.size(); ++g) EXPECT_EQ(a.mean(g, 0, Band::k2G4), b.mean(g, 0, Band::k2G4)) << g;
   EXPECT_NE(a.mean(0, 0, Band::k2G4), m.map.mean(0, 0, Band::k2G4));
+}
+
+// Weak fills in range: a reading lost on both bands among readings of -50 to -70 dBm was a
+// random loss, and weak_in_range takes its -100 dBm out (lost, no value). Where a wall cuts
+// AP 0 off (every reading beyond x = 13 m unheard), the fills more than 3 m past the last heard
+// reading stay weak: the GP there is an extrapolation.
+TEST(SignalRecovery, WeakFillsAmongHeardReadingsLoseTheirWeakValue) {
+  Rng rng(5);
+  World w = MakeWorld(rng, false);
+  for (std::size_t i = 0; i < w.clean.size(); ++i) {
+    if (w.input.survey.locations_m()[i].x() <= 13) continue;
+    for (const Band band : kBands) w.input.survey.Set(i, 0, band, std::numeric_limits<double>::quiet_NaN(), Provenance::kLost);
+  }
+  SignalRecoveryParams params;
+  params.weak_in_range = true;
+  const SignalRecoveryResult paper = RecoverSignals(w.input, SignalRecoveryParams{});
+  const SignalRecoveryResult r = RecoverSignals(w.input, params);
+  EXPECT_EQ(paper.weak_in_range, 0u);
+  std::size_t amid = 0, amid_dropped = 0, cut_off = 0, dropped = 0;
+  for (std::size_t i = 0; i < w.clean.size(); ++i) {
+    const double x = w.input.survey.locations_m()[i].x();
+    for (std::size_t a = 0; a < 2; ++a) {
+      for (const Band band : kBands) {
+        if (paper.recovered.provenance(i, a, band) != Provenance::kFilledWeak) {
+          EXPECT_EQ(r.recovered.provenance(i, a, band), paper.recovered.provenance(i, a, band));
+          continue;
+        }
+        EXPECT_EQ(paper.recovered.rssi_dbm(i, a, band), kLostSignalDbm);
+        const bool lost = r.recovered.provenance(i, a, band) == Provenance::kLost;
+        EXPECT_EQ(r.after_lost.provenance(i, a, band), r.recovered.provenance(i, a, band));
+        if (lost) {
+          EXPECT_TRUE(std::isnan(r.recovered.rssi_dbm(i, a, band)));
+        } else {
+          EXPECT_EQ(r.recovered.provenance(i, a, band), Provenance::kFilledWeak);
+        }
+        dropped += lost;
+        if (a == 1 || x < 12) {
+          ++amid;
+          amid_dropped += lost;
+        } else if (a == 0 && x >= 16) {
+          ++cut_off;
+          EXPECT_FALSE(lost) << "scan " << i << " at x = " << x;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(dropped, r.weak_in_range);
+  ASSERT_GE(amid, 4u);
+  EXPECT_GE(amid_dropped, amid - 1) << amid_dropped << " of " << amid;
+  EXPECT_GT(cut_off, 50u);
+  // The floor: the 1 % quantile of the heard readings, per band (the weakest of -65 dBm, some
+  // pushed 10-25 dB down by the outliers).
+  EXPECT_LT(r.heard_floor_dbm[0], -64);
+  EXPECT_GT(r.heard_floor_dbm[0], -90);
+  EXPECT_LT(r.heard_floor_dbm[1], r.heard_floor_dbm[0]);
+  EXPECT_TRUE(std::isnan(paper.heard_floor_dbm[0]));
+  // Nothing else changes: the flags are the paper's.
+  for (std::size_t t = 0; t < r.detection.size(); ++t) {
+    EXPECT_EQ(r.detection[t].detection.abnormal, paper.detection[t].detection.abnormal);
+  }
 }
 
 TEST(SignalRecovery, AGridRegionWithoutScansGetsTheWeakValue) {

@@ -65,6 +65,14 @@ class KeptInverse {
 
   double Diagonal(Eigen::Index i) const { return diagonal_(i); }
 
+  // k^T P k for each column k of `k_star` (n rows): |W0 k|^2 - |U^T k|^2.
+  Eigen::VectorXd Quadratic(const Eigen::MatrixXd& k_star) const {
+    const Eigen::MatrixXd wk = w0_.triangularView<Eigen::Lower>() * k_star;
+    Eigen::VectorXd out = wk.colwise().squaredNorm().transpose();
+    if (used_ > 0) out -= (u_.leftCols(used_).transpose() * k_star).colwise().squaredNorm().transpose();
+    return out;
+  }
+
   // P r for the residual r = basis * coefficients (readings - offset - slope log-distance - c walls).
   Eigen::VectorXd Alpha(const Eigen::Vector4d& coefficients) const {
     const auto u = u_.leftCols(used_);
@@ -126,8 +134,14 @@ double MedianNearestNeighbourDistance(const std::vector<Point2d>& x_m) {
 }
 
 AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db,
-                                 const AbnormalDetectionParams& params) {
+                                 const AbnormalDetectionParams& params, const HeardQuery& query) {
   params.Validate();
+  if (!query.points_m.empty() && !(std::isfinite(query.floor_dbm) && std::isfinite(query.z) &&
+                                    query.max_latent_share >= 0 && query.max_latent_share <= 1)) {
+    throw ConfigError("HeardQuery: floor_dbm = " + std::to_string(query.floor_dbm) + ", z = " + std::to_string(query.z) +
+                      ", max_latent_share = " + std::to_string(query.max_latent_share) +
+                      ": the floor and z must be finite, the share in [0, 1]");
+  }
   AbnormalDetection out;
   if (x_m.size() != static_cast<std::size_t>(y_db.size())) {
     throw InputError("<abnormal detection>", 0, "readings",
@@ -284,6 +298,44 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   }
   for (std::size_t r = 0; r < out.abnormal.size(); ++r) {
     out.fitted_db(static_cast<Eigen::Index>(out.abnormal[r])) = out.predicted_db[r];
+  }
+  // The query: the posterior mean everywhere (O(n) each), the variance (O(n^2) each) only where
+  // the mean clears the floor by z noise deviations, as the reading's deviation is no smaller.
+  if (!query.points_m.empty()) {
+    const auto q = static_cast<Eigen::Index>(query.points_m.size());
+    const Eigen::MatrixX2d features = gp::MeanFeatures(gp::FitMeanTemplate(params.fit), query.points_m);
+    out.query_mean_db.resize(q);
+    out.query_heard.assign(query.points_m.size(), false);
+    std::vector<Eigen::Index> candidates;
+    for (Eigen::Index j = 0; j < q; ++j) {
+      double mu = mean.AtFeatures(features.row(j).transpose());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (kept[i]) {
+          mu += sf2 * std::exp(-inv_2l2 * (x_m[i] - query.points_m[static_cast<std::size_t>(j)]).squaredNorm()) *
+                alpha(static_cast<Eigen::Index>(i));
+        }
+      }
+      out.query_mean_db(j) = mu;
+      if (mu - query.z * std::sqrt(sn2) * scale > query.floor_dbm) candidates.push_back(j);
+    }
+    if (!candidates.empty()) {
+      Eigen::MatrixXd k_star = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(candidates.size()));
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!kept[i]) continue;
+          k_star(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+              sf2 * std::exp(-inv_2l2 * (x_m[i] - query.points_m[static_cast<std::size_t>(candidates[c])]).squaredNorm());
+        }
+      }
+      const Eigen::VectorXd explained = inverse.Quadratic(k_star);
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        const double latent = std::max(sf2 - explained(static_cast<Eigen::Index>(c)), 0.0);
+        const double sd = std::sqrt(latent + sn2) * scale;
+        const Eigen::Index j = candidates[c];
+        out.query_heard[static_cast<std::size_t>(j)] =
+            latent <= query.max_latent_share * sf2 && out.query_mean_db(j) - query.z * sd > query.floor_dbm;
+      }
+    }
   }
   return out;
 }

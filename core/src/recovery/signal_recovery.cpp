@@ -28,6 +28,9 @@ void SignalRecoveryParams::Validate() const {
   require(map_tile_readings == 0 || map_tile_readings >= 50, "map_tile_readings", map_tile_readings,
           "must be 0 (never) or >= 50");
   require(threads >= 1 && threads <= 64, "threads", threads, "must be in [1, 64]");
+  require(std::isfinite(weak_in_range_z), "weak_in_range_z", weak_in_range_z, "must be finite");
+  require(sensitivity_quantile >= 0 && sensitivity_quantile < 1, "sensitivity_quantile", sensitivity_quantile,
+          "must be in [0, 1)");
 }
 
 namespace {
@@ -340,6 +343,21 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
   start = Clock::now();
   const std::vector<TaskKey> tasks = Tasks(input.region_of_location, input.region_of_grid, input.aps);
   std::vector<std::vector<std::size_t>> task_cells(tasks.size());
+  std::vector<std::vector<std::size_t>> task_weak(tasks.size());  // weak fills asked about (weak_in_range)
+  result.heard_floor_dbm.fill(std::numeric_limits<double>::quiet_NaN());
+  if (params.weak_in_range) {
+    for (const Band band : kBands) {
+      std::vector<double> heard;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t a = 0; a < input.aps.size(); ++a) {
+          if (survey.provenance(i, a, band) == Provenance::kMeasured && survey.rssi_dbm(i, a, band) > weak) {
+            heard.push_back(survey.rssi_dbm(i, a, band));
+          }
+        }
+      }
+      result.heard_floor_dbm[static_cast<std::size_t>(BandIndex(band))] = Percentile(std::move(heard), 100 * params.sensitivity_quantile);
+    }
+  }
   result.detection.resize(tasks.size());
   detail::ParallelFor(tasks.size(), params.threads, [&](std::size_t t) {
     const auto task_start = Clock::now();
@@ -353,6 +371,17 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
       x.push_back(survey.locations_m()[i]);
       y.push_back(result.after_lost.rssi_dbm(i, ap, key.band));
     }
+    HeardQuery query;
+    if (const double floor = result.heard_floor_dbm[static_cast<std::size_t>(BandIndex(key.band))]; std::isfinite(floor)) {
+      query.floor_dbm = floor;
+      query.z = params.weak_in_range_z;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (input.region_of_location[i] == key.region && result.after_lost.provenance(i, ap, key.band) == Provenance::kFilledWeak) {
+          task_weak[t].push_back(i);
+          query.points_m.push_back(survey.locations_m()[i]);
+        }
+      }
+    }
     DetectionTask& out = result.detection[t];
     out.region = key.region;
     out.ap = key.ap;
@@ -361,7 +390,7 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
     AbnormalDetectionParams abnormal = params.abnormal;
     abnormal.fit = TaskFit(params, input.aps[ap]);
     out.detection = DetectAbnormal(x, Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())),
-                                   abnormal);
+                                   abnormal, query);
     out.seconds = Since(task_start);
   });
   if (params.refine_lost) {
@@ -378,6 +407,15 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
                               Provenance::kRecoveredDualBand);
         ++result.lost_refined;
       }
+    }
+  }
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const std::vector<bool>& heard = result.detection[t].detection.query_heard;
+    for (std::size_t j = 0; j < heard.size(); ++j) {
+      if (!heard[j]) continue;
+      result.after_lost.Set(task_weak[t][j], static_cast<std::size_t>(tasks[t].ap), tasks[t].band,
+                            std::numeric_limits<double>::quiet_NaN(), Provenance::kLost);
+      ++result.weak_in_range;
     }
   }
   result.recovered = result.after_lost;

@@ -81,6 +81,18 @@ struct AbnormalDetectionParams {
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
 
+/// Points where the caller asks whether a reading would be heard: above `floor_dbm` by z of the
+/// final GP's predictive deviations of a reading (latent and noise), where the readings kept
+/// support the GP (its latent variance at most max_latent_share of the prior's: an extrapolation
+/// says nothing of where the signal ends), as AbnormalDetection's query_heard reports. Empty: no
+/// query.
+struct HeardQuery {
+  std::vector<Point2d> points_m;
+  double floor_dbm = -95.0;
+  double z = 1.96;
+  double max_latent_share = 0.5;
+};
+
 struct AbnormalDetection {
   std::vector<std::size_t> abnormal;     ///< Indices into the input, in removal order.
   std::vector<double> predicted_db;      ///< The final GP's mean at each abnormal reading.
@@ -89,6 +101,10 @@ struct AbnormalDetection {
   /// alpha, the reading and its neighbours' prediction weighed by the model's noise), the
   /// prediction from the kept readings at the removed ones (as predicted_db). Empty when untested.
   Eigen::VectorXd fitted_db;
+  /// At HeardQuery's points: the final GP's posterior mean, and whether a reading there would
+  /// be heard (mean - z sd > floor). Empty without a query or when untested.
+  Eigen::VectorXd query_mean_db;
+  std::vector<bool> query_heard;
   gp::Hyperparameters first_fit, final_fit;
   /// sigma_n rescaled to the readings kept: sigma_n sqrt(mean of alpha_i^2 / P_ii over them), the
   /// variance of their in-sample residuals (sigma_n^2 alpha_i) against the model's (sigma_n^4 P_ii).
@@ -106,6 +122,6 @@ double MedianNearestNeighbourDistance(const std::vector<Point2d>& x_m);
 /// Runs the largest-normalised-residual loop on readings `y_db` at `x_m`. \throws InputError
 /// for non-finite input (naming the index), ConfigError for bad params.
 AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db,
-                                 const AbnormalDetectionParams& params);
+                                 const AbnormalDetectionParams& params, const HeardQuery& query = {});
 
 }  // namespace auf::recovery

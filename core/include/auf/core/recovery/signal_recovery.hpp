@@ -29,6 +29,7 @@
 ///    time 0.35 -> 0.29 s).
 ///  - Tasks are independent; `threads` runs them in parallel with identical results.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -98,6 +99,18 @@ struct SignalRecoveryParams {
   /// loss calibration) 4.52 -> 3.41 dB (3F) and 4.35 -> 3.23 dB (6F), maps within 0.02 dB,
   /// lost-recovered KNN within 0.02 m.
   bool refine_lost = false;
+  /// (b) also tests the readings filled weak (lost on both bands, or recovered too weak): where
+  /// its band's GP says a reading there would be heard (posterior mean above the band's floor by
+  /// weak_in_range_z predictive deviations of a reading, where the readings support the GP:
+  /// HeardQuery), "not heard" was a random loss, not the AP out of range, and the reading loses
+  /// its weak value (provenance lost, no value; in after_lost too, as it is (a)'s both-lost rule
+  /// it corrects): a -100 dBm among readings of -60 dBm pulls the map down around it. The floor
+  /// is the band's sensitivity_quantile of the survey's heard readings (the simulated phones'
+  /// sensitivity, -95 / -92 dBm, comes out at -94 / -90 dBm). Off: the paper's "both lost: -100
+  /// dBm".
+  bool weak_in_range = false;
+  double weak_in_range_z = 1.96;
+  double sensitivity_quantile = 0.01;
   int threads = 1;
   void Validate() const;
 };
@@ -124,10 +137,12 @@ struct StageTimes {
 };
 
 struct SignalRecoveryResult {
-  FingerprintDatabase after_lost;              ///< After (a) (and refine_lost).
+  FingerprintDatabase after_lost;              ///< After (a) (and refine_lost, weak_in_range).
   FingerprintDatabase recovered;               ///< After (c): the fingerprint database.
   LostRecoveryReport lost;
   std::size_t lost_refined = 0;                ///< Recovered lost readings refined by (b)'s GP.
+  std::size_t weak_in_range = 0;               ///< Weak fills (b) found in range (weak_in_range).
+  std::array<double, 2> heard_floor_dbm{};     ///< Per band, with weak_in_range (NaN: no readings).
   std::vector<DetectionTask> detection;
   std::vector<DayShift> shifts;                ///< With a previous database.
   std::vector<std::size_t> resurvey_locations; ///< Without one: locations with an abnormal cell.
