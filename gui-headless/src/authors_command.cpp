@@ -268,7 +268,7 @@ std::filesystem::path WriteAuthorsRun(const std::vector<AuthorsComparisonRequest
     metrics.Set("compute.authors." + name + "_s", seconds);
     for (const auto& [database, algorithms] : site["localization_errors"].items()) {
       for (const auto& [algorithm, errors] : algorithms.items()) {
-        Localized l{database, algorithm, {}, {}, errors.get<std::vector<double>>()};
+        Localized l{database, algorithm, {}, {}, errors.get<std::vector<double>>(), {}};
         RecordLocalization(writer, name, l);
       }
     }

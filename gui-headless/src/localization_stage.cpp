@@ -33,7 +33,7 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
     const std::size_t first = out.size();
     for (const char* algorithm : {"knn", "bayes", "knn_pf", "bayes_pf"}) {
       if (filter || std::string_view(algorithm).find("_pf") == std::string_view::npos) {
-        out.push_back({database, algorithm, {}, truth, {}});
+        out.push_back({database, algorithm, {}, truth, {}, {}});
       }
     }
     for (std::size_t w = 0; w < walks.size(); ++w) {
@@ -41,14 +41,18 @@ std::vector<Localized> LocalizeWalks(const OccupancyGrid* walls, const std::vect
         out[first + k].estimate_m.insert(out[first + k].estimate_m.end(), points.begin(), points.end());
       };
       const std::string walk = "/walk" + std::to_string(w);
-      append(0, localizer.Knn(observations[w]));
-      append(1, localizer.Bayes(observations[w]));
+      std::vector<localization::Observation> scans = observations[w];
+      if (localizer_params.calibrate_walk_offset) {
+        const double offset_db = localizer.DeviceOffsetDb(scans);
+        scans = localization::WithoutOffset(std::move(scans), offset_db);
+        for (std::size_t k = first; k < out.size(); ++k) out[k].device_offset_db.push_back(offset_db);
+      }
+      append(0, localizer.Knn(scans));
+      append(1, localizer.Bayes(scans));
       if (!filter) continue;
       const std::vector<Point2d>* moves = odometry ? &displacements[w] : nullptr;
-      append(2, particles.Track(observations[w], times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn"),
-                                moves));
-      append(3, particles.Track(observations[w], times[w], localization::PfLikelihood::kBayes,
-                                rng.Fork(database + walk + "/bayes"), moves));
+      append(2, particles.Track(scans, times[w], localization::PfLikelihood::kKnn, rng.Fork(database + walk + "/knn"), moves));
+      append(3, particles.Track(scans, times[w], localization::PfLikelihood::kBayes, rng.Fork(database + walk + "/bayes"), moves));
     }
     for (std::size_t k = first; k < out.size(); ++k) {
       for (std::size_t i = 0; i < truth.size(); ++i) out[k].errors_m.push_back((out[k].estimate_m[i] - truth[i]).norm());
@@ -68,6 +72,11 @@ void RecordLocalization(RunWriter& writer, const std::string& floor, const Local
   metrics.Set(prefix + ".p95_m", s.p95_m);
   metrics.Set(prefix + ".max_m", s.max_m);
   writer.database().WriteErrorSamples({floor, l.database, l.algorithm, l.errors_m});
+  if (!l.device_offset_db.empty()) {
+    double sum = 0;
+    for (const double d : l.device_offset_db) sum += d;
+    metrics.Set("localization." + floor + "." + l.database + ".device_offset_db", sum / static_cast<double>(l.device_offset_db.size()));
+  }
 }
 
 nlohmann::json ErrorMapJson(const Localized& l) {

@@ -26,7 +26,13 @@ struct RecoveryStageParams {
   int threads = 2;       ///< Recovery and map tasks in parallel (identical results).
   bool localize = true;  ///< Test walks localized on each database's map (day 0).
   robot::TestWalkParams walks;
-  localization::LocalizerParams localizer;
+  /// The test walks' phone is another model than the survey's (TestWalkParams::phone_gain_db):
+  /// each walk's offset is estimated from the walk against each map and taken off its readings.
+  localization::LocalizerParams localizer = [] {
+    localization::LocalizerParams p;
+    p.calibrate_walk_offset = true;
+    return p;
+  }();
   localization::ParticleFilterParams particle_filter;
 };
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "auf/core/error.hpp"
 #include "auf/core/rng.hpp"
@@ -144,6 +145,55 @@ TEST(FingerprintLocalizer, AMissingReadingRulesOutWhereTheApIsStrong) {
   EXPECT_EQ(localizer.Bayes({o})[0], points[1]);
   o(1) = -51;
   EXPECT_EQ(localizer.Bayes({o})[0], points[0]);
+}
+
+// A phone reading 4 dB low (or 3 dB high) against the survey's: the walk's marginal likelihood
+// finds its offset without knowing where the scans were taken, and taking it off brings the
+// estimates back to those of a calibrated phone.
+TEST(FingerprintLocalizer, AWalksDeviceOffsetIsFoundFromTheWalkAlone) {
+  const FingerprintMap map = MakeMap();
+  const FingerprintLocalizer localizer(map, LocalizerParams{});
+  Rng rng(11);
+  std::vector<Point2d> truth;
+  std::vector<Observation> calibrated;
+  for (int k = 0; k < 60; ++k) {
+    truth.emplace_back(rng.Uniform(0, 20), rng.Uniform(0, 10));
+    calibrated.push_back(NoisyObservation(truth.back(), 2.0, rng));
+  }
+  EXPECT_NEAR(localizer.DeviceOffsetDb(calibrated), 0.0, 0.5);
+  auto mean_error = [&](const std::vector<Point2d>& estimates) {
+    double sum = 0;
+    for (std::size_t i = 0; i < truth.size(); ++i) sum += (estimates[i] - truth[i]).norm();
+    return sum / static_cast<double>(truth.size());
+  };
+  for (const double offset : {-4.0, 3.0}) {
+    std::vector<Observation> walk = calibrated;
+    for (Observation& o : walk) o.array() += offset;
+    const double found = localizer.DeviceOffsetDb(walk);
+    EXPECT_NEAR(found, offset, 0.5);
+    const std::vector<Observation> corrected = WithoutOffset(walk, found);
+    for (std::size_t i = 0; i < walk.size(); ++i) {
+      for (Eigen::Index s = 0; s < walk[i].size(); ++s) {
+        EXPECT_EQ(std::isnan(corrected[i](s)), std::isnan(calibrated[i](s)));
+        if (!std::isnan(walk[i](s))) {
+          EXPECT_DOUBLE_EQ(corrected[i](s), walk[i](s) - found);
+        }
+      }
+    }
+    const double raw_error = mean_error(localizer.Bayes(walk)), corrected_error = mean_error(localizer.Bayes(corrected));
+    RecordProperty("offset_" + std::to_string(static_cast<int>(offset)),
+                   std::to_string(found) + " dB; Bayes " + std::to_string(raw_error) + " -> " + std::to_string(corrected_error) + " m");
+    EXPECT_LT(corrected_error, raw_error);
+    EXPECT_LT(corrected_error, mean_error(localizer.Bayes(calibrated)) + 0.2);
+  }
+  // An offset beyond the search range ends on its bound; a walk that heard nothing has none.
+  LocalizerParams narrow;
+  narrow.max_device_offset_db = 2;
+  std::vector<Observation> far = calibrated;
+  for (Observation& o : far) o.array() -= 6;
+  EXPECT_NEAR(FingerprintLocalizer(map, narrow).DeviceOffsetDb(far), -2.0, 0.01);
+  EXPECT_EQ(localizer.DeviceOffsetDb({Observation::Constant(6, std::numeric_limits<double>::quiet_NaN())}), 0.0);
+  EXPECT_EQ(localizer.DeviceOffsetDb({}), 0.0);
 }
 
 TEST(ParticleFilter, RefinesANoisyWalkAndIsDeterministic) {
@@ -302,6 +352,9 @@ TEST(FingerprintLocalizer, BadInputIsNamed) {
   LocalizerParams bad;
   bad.knn_k = 0;
   EXPECT_THROW(FingerprintLocalizer(MakeMap(), bad), ConfigError);
+  LocalizerParams bad_offset;
+  bad_offset.max_device_offset_db = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(FingerprintLocalizer(MakeMap(), bad_offset), ConfigError);
 }
 
 TEST(Statistics, ErrorSummaryAndPercentile) {

@@ -19,6 +19,8 @@ void LocalizerParams::Validate() const {
   require(std::isfinite(sensitivity_dbm), "sensitivity_dbm", sensitivity_dbm, "must be finite");
   require(min_sigma_db > 0, "min_sigma_db", min_sigma_db, "must be > 0");
   require(drop_probability >= 0 && drop_probability < 1, "drop_probability", drop_probability, "must be in [0, 1)");
+  require(max_device_offset_db >= 0 && std::isfinite(max_device_offset_db), "max_device_offset_db", max_device_offset_db,
+          "must be finite and >= 0");
 }
 
 Observation ObservationOf(const Scan& scan, std::size_t ap_count) {
@@ -29,6 +31,11 @@ Observation ObservationOf(const Scan& scan, std::size_t ap_count) {
         *r.rssi_dbm;
   }
   return o;
+}
+
+std::vector<Observation> WithoutOffset(std::vector<Observation> walk, double offset_db) {
+  for (Observation& o : walk) o.array() -= offset_db;  // NaN stays NaN
+  return walk;
 }
 
 namespace {
@@ -182,6 +189,59 @@ std::vector<Point2d> FingerprintLocalizer::Knn(const std::vector<Observation>& o
     out.push_back(sum / static_cast<double>(k));
   }
   return out;
+}
+
+double FingerprintLocalizer::DeviceOffsetDb(const std::vector<Observation>& walk) const {
+  if (walk.empty()) return 0;
+  const Eigen::MatrixXd o = Rows(walk, false);
+  const Eigen::MatrixXd heard = o.array().isFinite().cast<double>();
+  if (heard.sum() == 0) return 0;
+  const Eigen::MatrixXd value = o.array().isFinite().select(o, 0.0);
+  // ll(delta) = ll(0) + delta sum_s heard (o - mu) / sigma^2 - delta^2 / 2 sum_s heard / sigma^2.
+  const Eigen::MatrixXd ll0 = BayesLogLikelihood(walk);
+  Eigen::MatrixXd linear, quadratic;
+  gp::detail::MultiplyAdd(value, precision_, linear, 1.0, 0.0);
+  gp::detail::MultiplyAdd(heard, mean_precision_, linear, -1.0, 1.0);
+  gp::detail::MultiplyAdd(heard, precision_, quadratic, 1.0, 0.0);
+  auto walk_log_likelihood = [&](double delta) {
+    double total = 0;
+    for (Eigen::Index i = 0; i < ll0.rows(); ++i) {
+      const Eigen::ArrayXd row = (ll0.row(i) + delta * linear.row(i) - 0.5 * delta * delta * quadratic.row(i)).transpose().array();
+      const double top = row.maxCoeff();
+      total += top + std::log((row - top).exp().sum());
+    }
+    return total;
+  };
+  const double max = params_.max_device_offset_db, step = 0.5;
+  double best = 0, best_ll = walk_log_likelihood(0.0);
+  for (double delta = -max; delta <= max + 1e-9; delta += step) {
+    if (const double ll = walk_log_likelihood(delta); ll > best_ll) {
+      best_ll = ll;
+      best = delta;
+    }
+  }
+  // Golden-section search on the grid's best bracket.
+  double lo = std::max(-max, best - step), hi = std::min(max, best + step);
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  double a = hi - ratio * (hi - lo), b = lo + ratio * (hi - lo);
+  double fa = walk_log_likelihood(a), fb = walk_log_likelihood(b);
+  while (hi - lo > 0.01) {
+    if (fa > fb) {
+      hi = b;
+      b = a;
+      fb = fa;
+      a = hi - ratio * (hi - lo);
+      fa = walk_log_likelihood(a);
+    } else {
+      lo = a;
+      a = b;
+      fa = fb;
+      b = lo + ratio * (hi - lo);
+      fb = walk_log_likelihood(b);
+    }
+  }
+  const double refined = 0.5 * (lo + hi);
+  return walk_log_likelihood(refined) > best_ll ? refined : best;
 }
 
 }  // namespace auf::localization

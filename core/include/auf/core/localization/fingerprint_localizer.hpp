@@ -41,6 +41,11 @@ struct LocalizerParams {
   double min_sigma_db = 2.0;         ///< Bayes: floor on a point's reading standard deviation.
   double drop_probability = 0.15;    ///< Bayes: chance that a scan misses a reading it could hear.
   bool bayes_posterior_mean = false; ///< Bayes estimate: the posterior mean instead of the argmax.
+  /// Walks (callers that localize a whole walk, as `LocalizeWalks` in the app): estimate the
+  /// phone's receiver offset from the walk itself (FingerprintLocalizer::DeviceOffsetDb) and
+  /// take it off every reading before localizing. Off: readings as the phone reported them.
+  bool calibrate_walk_offset = false;
+  double max_device_offset_db = 15.0;  ///< The offsets DeviceOffsetDb searches: [-max, max].
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
 
@@ -48,6 +53,8 @@ struct LocalizerParams {
 using Observation = Eigen::VectorXd;
 /// \pre every reading's ap < ap_count (readings of other APs are ignored).
 Observation ObservationOf(const Scan& scan, std::size_t ap_count);
+/// `walk` with `offset_db` taken off every reading heard (a not-heard one stays NaN).
+std::vector<Observation> WithoutOffset(std::vector<Observation> walk, double offset_db);
 
 class FingerprintLocalizer {
  public:
@@ -65,6 +72,16 @@ class FingerprintLocalizer {
 
   std::vector<Point2d> Bayes(const std::vector<Observation>& observations) const;
   std::vector<Point2d> Knn(const std::vector<Observation>& observations) const;
+
+  /// The receiver offset of the phone that made `walk` against the survey's, dB (a phone that
+  /// reads 3 dB low: -3): the delta in [-max_device_offset_db, max] that maximises the walk's
+  /// marginal likelihood under the Bayes model, prod over scans of sum over grid points of
+  /// p(o - delta | point), the point unknown and uniform. Each scan's log-likelihood is a
+  /// quadratic in delta at every point (its heard terms; the not-heard ones are kept as at
+  /// delta = 0), so the search costs three products and then O(scans x points) per trial:
+  /// a 0.5 dB grid, then golden-section search to 0.01 dB around its best. 0 for a walk that heard
+  /// nothing. Unsupervised (no positions needed), as a phone's calibration must be.
+  double DeviceOffsetDb(const std::vector<Observation>& walk) const;
 
  private:
   Eigen::MatrixXd Rows(const std::vector<Observation>& observations, bool fill_missing) const;
