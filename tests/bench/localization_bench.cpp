@@ -1,7 +1,7 @@
 // Benchmarks of localization (issue 8's speed targets): 10 000 scans against a 3 000-point map
 // with 40 AP-bands by Bayes and by KNN (target: <= 1 s each), and the particle filter with 2 000
-// particles (target: >= 500 scans/s). Built with the tests, never run as a test:
-// `build/tests/auf_bench_localization` (one thread: OPENBLAS_NUM_THREADS=1).
+// particles (target: >= 500 scans/s); and a 200-scan walk's phone offset. Built with the tests,
+// never run as a test: `build/tests/auf_bench_localization` (one thread: OPENBLAS_NUM_THREADS=1).
 
 #include <benchmark/benchmark.h>
 
@@ -73,6 +73,17 @@ void BM_Knn10000(benchmark::State& state) {
   state.counters["scans_per_s"] = benchmark::Counter(10000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Knn10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A walk's phone offset (LocalizerParams::calibrate_walk_offset), 200 scans against the map.
+void BM_DeviceOffset200(benchmark::State& state) {
+  const loc::FingerprintLocalizer localizer(Map(), loc::LocalizerParams{});
+  std::vector<loc::Observation> walk = Scans(200);
+  for (loc::Observation& o : walk) o.array() -= 3.0;
+  double found = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(found = localizer.DeviceOffsetDb(walk));
+  state.counters["offset_db"] = found;
+}
+BENCHMARK(BM_DeviceOffset200)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ParticleFilter2000(benchmark::State& state) {
   const loc::FingerprintLocalizer localizer(Map(), loc::LocalizerParams{});

@@ -13,7 +13,9 @@ OccupancyGrid::OccupancyGrid(int width_cells, int height_cells, double resolutio
     : width_cells_(width_cells),
       height_cells_(height_cells),
       resolution_m_(resolution_m),
-      origin_(origin) {
+      origin_(origin),
+      yaw_cos_(std::cos(origin.yaw_rad)),
+      yaw_sin_(std::sin(origin.yaw_rad)) {
   if (width_cells < 1 || height_cells < 1) {
     throw ConfigError("OccupancyGrid: size " + std::to_string(width_cells) + " x " +
                       std::to_string(height_cells) + " cells: must be >= 1 x 1");
@@ -28,13 +30,13 @@ OccupancyGrid::OccupancyGrid(int width_cells, int height_cells, double resolutio
 
 Point2d OccupancyGrid::CellCenter(CellIndex cell) const {
   const Point2d local((cell.col + 0.5) * resolution_m_, (cell.row + 0.5) * resolution_m_);
-  const double c = std::cos(origin_.yaw_rad), s = std::sin(origin_.yaw_rad);
+  const double c = yaw_cos_, s = yaw_sin_;
   return origin_.position_m + Point2d(c * local.x() - s * local.y(), s * local.x() + c * local.y());
 }
 
 std::optional<CellIndex> OccupancyGrid::CellAt(const Point2d& point_in_map) const {
   const Point2d d = point_in_map - origin_.position_m;
-  const double c = std::cos(origin_.yaw_rad), s = std::sin(origin_.yaw_rad);
+  const double c = yaw_cos_, s = yaw_sin_;
   const double lx = c * d.x() + s * d.y();
   const double ly = -s * d.x() + c * d.y();
   if (!std::isfinite(lx) || !std::isfinite(ly)) return std::nullopt;

@@ -68,6 +68,7 @@ class OccupancyGrid {
   int height_cells_ = 0;
   double resolution_m_ = 0.05;
   Pose2d origin_;
+  double yaw_cos_ = 1.0, yaw_sin_ = 0.0;  ///< Of origin_.yaw_rad (CellAt is called per ray step).
   std::vector<std::int8_t> cells_;
 };
 
