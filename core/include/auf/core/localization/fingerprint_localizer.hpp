@@ -79,12 +79,15 @@ class FingerprintLocalizer {
   /// p(o - delta | point), the point unknown and uniform. Each scan's log-likelihood is a
   /// quadratic in delta at every point (its heard terms; the not-heard ones are kept as at
   /// delta = 0), so the search costs three products and then O(scans x points) per trial:
-  /// a 0.5 dB grid, then golden-section search to 0.01 dB around its best. 0 for a walk that heard
+  /// a 1 dB grid, then golden-section search to 0.01 dB around its best. 0 for a walk that heard
   /// nothing. Unsupervised (no positions needed), as a phone's calibration must be.
   double DeviceOffsetDb(const std::vector<Observation>& walk) const;
 
  private:
   Eigen::MatrixXd Rows(const std::vector<Observation>& observations, bool fill_missing) const;
+  // Into an existing matrix, whose memory is reused when it has the size already.
+  void BayesLogLikelihoodInto(const std::vector<Observation>& observations, Eigen::MatrixXd& ll) const;
+  void KnnSquaredDistanceInto(const std::vector<Observation>& observations, Eigen::MatrixXd& d2) const;
 
   LocalizerParams params_;
   std::vector<Point2d> points_m_;
