@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     sub->add_flag("--pf-odometry", request.pf_odometry,
                   "Particle filter: follow each test log's own pose displacements (a robot's odometry) instead of a walking model");
+    sub->add_flag("--calibrate-walks", request.calibrate_walks,
+                  "Estimate each test walk's phone offset from the walk itself and take it off its readings (test phone "
+                  "other than the survey's)");
+    sub->add_flag("--weak-in-range", request.weak_in_range,
+                  "A reading lost on both bands where the band's GP says the AP is heard keeps no value, instead of -100 dBm");
     sub->add_flag("--strict", request.strict, "Reject a file on its first malformed row (default: skip and count it)");
     sub->add_flag("--no-recovery", no_recovery, "Store the surveys only: no recovery, maps or localization");
     sub->add_flag("!--keep-local-macs", request.cleaning.exclude_locally_administered,

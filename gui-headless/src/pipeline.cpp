@@ -408,7 +408,9 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
                                  {"recover", request.recover},
                                  {"pose_latency_s", request.pose_latency_s},
                                  {"walk_speed_mps", request.walk_speed_mps},
-                                 {"pf_odometry", request.pf_odometry}};
+                                 {"pf_odometry", request.pf_odometry},
+                                 {"calibrate_walks", request.calibrate_walks},
+                                 {"weak_in_range", request.weak_in_range}};
   for (const auto* list : {&request.scans, &request.tests}) {
     for (const fs::path& input : *list) {
       if (fs::is_regular_file(input)) writer.RecordInputFile(input);
@@ -444,6 +446,8 @@ fs::path RunImport(const ImportRequest& request, const fs::path& out_dir,
       stage.particle_filter.speed_sigma_mps = request.walk_speed_mps;
     }
     stage.pf_odometry = request.pf_odometry;
+    stage.localizer.calibrate_walk_offset = request.calibrate_walks;
+    stage.weak_in_range = request.weak_in_range;
     if (request.recover) PruneRareRadios(&floor, stage.min_radio_scans, &imported.diagnostics);
     StoreFloor(writer, floor.name, floor.map, floor.survey.aps);
     Survey survey;

@@ -160,6 +160,7 @@ void RecoverImportedFloor(RunWriter& writer, ImportedFloor floor, const RealData
   recovery::SignalRecoveryParams recovery_params;
   recovery_params.threads = params.threads;
   recovery_params.map_weak_readings = true;
+  recovery_params.weak_in_range = params.weak_in_range;
   Stopwatch recovery_watch;
   const recovery::SignalRecoveryResult result = recovery::RecoverSignals(input, recovery_params);
   const double weak = recovery_params.lost.both_lost_dbm;
@@ -187,6 +188,7 @@ void RecoverImportedFloor(RunWriter& writer, ImportedFloor floor, const RealData
   metrics.Set(r + ".single_band_aps", static_cast<double>(single_band));
   metrics.Set(r + ".lost_recovered", static_cast<double>(result.lost.recovered));
   metrics.Set(r + ".filled_weak", static_cast<double>(result.lost.filled_weak));
+  if (params.weak_in_range) metrics.Set(r + ".weak_in_range", static_cast<double>(result.weak_in_range));
   metrics.Set(r + ".abnormal_flagged", static_cast<double>(flagged));
   metrics.Set("gpmap." + name + ".grid_points", static_cast<double>(input.grid_m.size()));
   metrics.Set("compute." + name + ".recovery_s", result.times.recovery_s());

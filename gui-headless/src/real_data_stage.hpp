@@ -52,6 +52,7 @@ struct RealDataStageParams {
   /// The particle filter follows each test walk's own displacements between scans (its logged
   /// poses, as the robot's odometry gives them) instead of the pedestrian model.
   bool pf_odometry = false;
+  bool weak_in_range = false;  ///< SignalRecoveryParams::weak_in_range.
   int threads = 2;
   localization::LocalizerParams localizer;
   localization::ParticleFilterParams particle_filter;

@@ -26,7 +26,7 @@ using test::WriteText;
 // A phone walking lanes over a 24 x 12 m floor with three dual-band APs (the 5 GHz BSSID the
 // 2.4 GHz one + 0x10) and one single-band AP; 2.4 GHz readings are lost now and then. Values
 // follow a log-distance law with a fixed pseudo-random ripple (deterministic).
-std::string WalkLog(double t0, double offset_m, int lanes, int lost_every) {
+std::string WalkLog(double t0, double offset_m, int lanes, int lost_every, double gain_db = 0) {
   const double ap_x[] = {3, 12, 21, 12}, ap_y[] = {3, 9, 4, 2};
   std::ostringstream csv;
   csv << "t_s,x_m,y_m,bssid,freq_mhz,rssi_dbm,ssid\n";
@@ -37,7 +37,7 @@ std::string WalkLog(double t0, double offset_m, int lanes, int lost_every) {
       for (int a = 0; a < 4; ++a) {
         const double d = std::max(1.0, std::hypot(x - ap_x[a], y - ap_y[a]));
         const double ripple = 2.0 * std::sin(1.3 * x + 0.7 * y + a);
-        const double rssi24 = std::round(-38 - 28 * std::log10(d) + ripple);
+        const double rssi24 = std::round(-38 - 28 * std::log10(d) + ripple + gain_db);
         const char last = static_cast<char>('0' + a);
         csv << t0 + 2 * s << ',' << x << ',' << y << ",d4:94:e8:00:0" << last << ":00,2437,"
             << ((a + s) % lost_every == 0 ? std::string() : std::to_string(static_cast<int>(rssi24))) << ",lab\n";
@@ -212,6 +212,35 @@ TEST(Import, PfOdometryFollowsTheTestLogsPoses) {
                                                       " walking");
     EXPECT_LT(pf, walking.metrics.Get(key + "bayes_pf.mean_m").value_or(0));
     EXPECT_LT(pf, followed.metrics.Get(key + "bayes.mean_m").value_or(0));
+  }
+}
+
+// A test phone that reads 4 dB low: --calibrate-walks finds the offset from the walk and the
+// walk localizes better for it; --weak-in-range drops the single-band AP's lost readings (weak
+// fills among its heard ones) and leaves the localization of the heard readings to the maps.
+TEST(Import, CalibratedWalksAndWeakFillsInRange) {
+  TempDir dir;
+  ImportRequest plain = LabRequest(dir);
+  WriteText(dir / "test.csv", WalkLog(5000, 1.25, 3, 5, -4.0));
+  RunImport(plain, dir / "plain");
+  ImportRequest calibrated = plain;
+  calibrated.calibrate_walks = true;
+  calibrated.weak_in_range = true;
+  RunImport(calibrated, dir / "calibrated");
+  const RunFolder before(dir / "plain"), after(dir / "calibrated");
+  EXPECT_EQ(after.manifest["import"]["calibrate_walks"], true);
+  EXPECT_EQ(after.manifest["import"]["weak_in_range"], true);
+  EXPECT_FALSE(before.metrics.Get("recovery.lab.weak_in_range").has_value());
+  EXPECT_GT(after.metrics.Get("recovery.lab.weak_in_range").value_or(0), 10);
+  EXPECT_FALSE(before.metrics.Get("localization.lab.raw.device_offset_db").has_value());
+  for (const char* db : {"raw", "lost_recovered", "abnormal_recovered"}) {
+    SCOPED_TRACE(db);
+    const std::string key = std::string("localization.lab.") + db + ".";
+    EXPECT_NEAR(after.metrics.Get(key + "device_offset_db").value_or(0), -4.0, 1.5);
+    const double was = before.metrics.Get(key + "bayes.mean_m").value_or(0);
+    const double now = after.metrics.Get(key + "bayes.mean_m").value_or(99);
+    RecordProperty(std::string(db) + "_bayes", std::to_string(was) + " -> " + std::to_string(now) + " m");
+    EXPECT_LT(now, was);
   }
 }
 

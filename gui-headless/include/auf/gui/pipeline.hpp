@@ -71,6 +71,12 @@ struct ImportRequest {
   /// The particle filter follows the test logs' own displacements between scans (a robot's
   /// logged poses, standing in for its odometry) instead of a walking model.
   bool pf_odometry = false;
+  /// Each test walk's phone offset is estimated from the walk and taken off its readings
+  /// (LocalizerParams::calibrate_walk_offset): for test walks by another phone than the survey's.
+  bool calibrate_walks = false;
+  /// A weak fill where the band's GP says the AP is heard keeps no value
+  /// (SignalRecoveryParams::weak_in_range); off: the paper's "both lost: -100 dBm".
+  bool weak_in_range = false;
   CleaningParams cleaning;
   PairingParams pairing;
 };
