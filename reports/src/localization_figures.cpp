@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "auf/core/statistics.hpp"
@@ -95,10 +96,18 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
   std::map<std::string, Samples> by_floor;
   for (const ErrorSamples& s : all) by_floor[s.floor][{s.database, s.algorithm}] = &s;
   std::vector<Panel> lost, abnormal, baseline, arrows;
+  // Walks calibrated for their phone (LocalizerParams::calibrate_walk_offset): the offset per
+  // floor and database, a column of its own.
+  auto offset_of = [&](const std::string& floor, const std::string& database) {
+    return run.metrics.Get("localization." + floor + "." + database + ".device_offset_db");
+  };
+  bool calibrated = false;
+  for (const ErrorSamples& s : all) calibrated = calibrated || offset_of(s.floor, s.database).has_value();
   std::ostringstream table;
   table << "<div id=\"fig-table-localization\"><table><thead><tr><th>floor</th><th>database</th><th>algorithm</th>"
         << "<th class=\"num\">scans</th><th class=\"num\">mean [m]</th><th class=\"num\">median [m]</th>"
-        << "<th class=\"num\">p75 [m]</th><th class=\"num\">p80 [m]</th><th class=\"num\">p95 [m]</th><th class=\"num\">max [m]</th></tr></thead><tbody>";
+        << "<th class=\"num\">p75 [m]</th><th class=\"num\">p80 [m]</th><th class=\"num\">p95 [m]</th><th class=\"num\">max [m]</th>"
+        << (calibrated ? "<th class=\"num\">phone offset [dB]</th>" : "") << "</tr></thead><tbody>";
   const char* algorithms[] = {"knn", "knn_pf", "bayes", "bayes_pf"};
   for (const auto& [floor, samples] : by_floor) {
     auto add = [](std::vector<Panel>& to, std::vector<Panel> panels) {
@@ -120,7 +129,18 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
         table << "<tr><td>" << HtmlEscape(floor) << "</td><td>" << HtmlEscape(d.label) << "</td><td>" << algorithm
               << "</td><td class=\"num\">" << s.count << std::fixed << std::setprecision(2) << "</td><td class=\"num\">"
               << s.mean_m << "</td><td class=\"num\">" << s.median_m << "</td><td class=\"num\">" << s.p75_m << "</td><td class=\"num\">" << s.p80_m
-              << "</td><td class=\"num\">" << s.p95_m << "</td><td class=\"num\">" << s.max_m << "</td></tr>";
+              << "</td><td class=\"num\">" << s.p95_m << "</td><td class=\"num\">" << s.max_m << "</td>";
+        if (calibrated) {
+          const std::optional<double> offset = offset_of(floor, d.name);
+          table << "<td class=\"num\">";
+          if (offset) {
+            table << std::setprecision(1) << *offset << std::setprecision(2);
+          } else {
+            table << "-";
+          }
+          table << "</td>";
+        }
+        table << "</tr>";
       }
     }
     const auto map_it = std::find_if(floors.begin(), floors.end(), [&](const StoredFloor& f) { return f.name == floor; });
@@ -154,7 +174,12 @@ void AddLocalizationFigures(const RunFolder& run, const std::vector<StoredFloor>
         << "walks per floor, database and algorithm (PF: refined by the particle filter). Databases: raw = the survey "
         << "without sojourn as logged (not heard = -100 dBm); lost rec. = after lost-signal recovery; abnormal rec. = "
         << "after abnormal-signal recovery by the GP (before any resurvey); AuF = after the resurvey; baseline = the "
-        << "survey with sojourn.</p></div>\n";
+        << "survey with sojourn."
+        << (calibrated ? " Phone offset: the test phone's receiver offset against the survey's, estimated from each "
+                         "walk against that database's map (the walks' mean) and taken off its readings before "
+                         "localizing (a map biased low, as the raw one by its -100 dBm fills, shows a higher offset)."
+                       : "")
+        << "</p></div>\n";
   sink.AddHtml("table-localization", table.str());
   const std::string walks = run.manifest.value("job", "") == "authors"
                                 ? "The AuF authors' test walk of each site (their robot, a scan every 5-6 s)."

@@ -550,6 +550,11 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
         EXPECT_LE(run.metrics.Get(key + ".median_m").value_or(99), run.metrics.Get(key + ".p80_m").value_or(0)) << key;
       }
     }
+    // The walks' phone reads 3 dB low (TestWalkParams::phone_gain_db): each map finds it.
+    EXPECT_NEAR(run.metrics.Get(l + ".auf.device_offset_db").value_or(0), -3.0, 1.5);
+    EXPECT_NEAR(run.metrics.Get(l + ".baseline.device_offset_db").value_or(0), -3.0, 1.5);
+    // Weak fills where the AP is heard keep no value (SignalRecoveryParams::weak_in_range).
+    EXPECT_GT(run.metrics.Get(r + ".weak_in_range").value_or(0), 0);
     // AuF is about as good as the baseline.
     EXPECT_LT(run.metrics.Get(l + ".auf.bayes_pf.mean_m").value_or(99),
               1.25 * run.metrics.Get(l + ".baseline.bayes_pf.mean_m").value_or(0));
@@ -575,6 +580,7 @@ TEST(Cli, RecoveryStageSurveysTheOpenAreasAndScoresAgainstTheTruth) {
     EXPECT_NE(html.find("<figure id=\"fig-" + std::string(id) + "\""), std::string::npos) << id;
   }
   EXPECT_NE(html.find("id=\"fig-table-localization\""), std::string::npos);
+  EXPECT_NE(html.find("phone offset [dB]"), std::string::npos);
   EXPECT_NE(html.find("id=\"fig-table-recovery\""), std::string::npos);
   for (const char* png : {"gpmap-no-recovery-A.png", "gpmap-lost-recovery-B.png", "gpmap-after-abnormal-A.png", "gpmap-baseline-B.png",
                           "gpmap-3d-B.png", "cdf-baseline-bayes-A.png", "error-map-B.png"}) {
