@@ -226,8 +226,16 @@ std::vector<Point2d> FingerprintLocalizer::Knn(const std::vector<Observation>& o
   return out;
 }
 
-double FingerprintLocalizer::DeviceOffsetDb(const std::vector<Observation>& walk) const {
-  if (walk.empty()) return 0;
+double FingerprintLocalizer::DeviceOffsetDb(const std::vector<Observation>& all_scans) const {
+  if (all_scans.empty()) return 0;
+  // One offset from at most kMaxOffsetScans scans, evenly strided: the search holds three
+  // scans x points matrices, and a thousand scans fix one number well.
+  constexpr std::size_t kMaxOffsetScans = 1000;
+  std::vector<Observation> strided;
+  if (all_scans.size() > kMaxOffsetScans) {
+    for (std::size_t k = 0; k < kMaxOffsetScans; ++k) strided.push_back(all_scans[k * all_scans.size() / kMaxOffsetScans]);
+  }
+  const std::vector<Observation>& walk = strided.empty() ? all_scans : strided;
   const Eigen::MatrixXd o = Rows(walk, false);
   const Eigen::MatrixXd heard = o.array().isFinite().cast<double>();
   if (heard.sum() == 0) return 0;

@@ -80,7 +80,9 @@ class FingerprintLocalizer {
   /// quadratic in delta at every point (its heard terms; the not-heard ones are kept as at
   /// delta = 0), so the search costs three products and then O(scans x points) per trial:
   /// a 1 dB grid, then golden-section search to 0.01 dB around its best. 0 for a walk that heard
-  /// nothing. Unsupervised (no positions needed), as a phone's calibration must be.
+  /// nothing. Unsupervised (no positions needed), as a phone's calibration must be. A walk of
+  /// more than 1 000 scans is estimated from 1 000 of them, evenly strided (memory: three
+  /// scans x points matrices).
   double DeviceOffsetDb(const std::vector<Observation>& walk) const;
 
  private:
