@@ -194,7 +194,7 @@ TEST(FingerprintLocalizer, AWalksDeviceOffsetIsFoundFromTheWalkAlone) {
   EXPECT_NEAR(FingerprintLocalizer(map, narrow).DeviceOffsetDb(far), -2.0, 0.01);
   EXPECT_EQ(localizer.DeviceOffsetDb({Observation::Constant(6, std::numeric_limits<double>::quiet_NaN())}), 0.0);
   EXPECT_EQ(localizer.DeviceOffsetDb({}), 0.0);
-  // A long walk is estimated from 1 000 of its scans.
+  // A long walk (its offset estimated from 1 000 evenly strided scans) still finds it.
   std::vector<Observation> long_walk;
   for (int k = 0; k < 1500; ++k) {
     long_walk.push_back(NoisyObservation(Point2d(rng.Uniform(0, 20), rng.Uniform(0, 10)), 2.0, rng));

@@ -283,12 +283,17 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
   // The final posterior's mean at the removed readings (the same at any common kernel scale).
   const double sf2 = hyper.signal_sigma_db * hyper.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper.length_scale_m * hyper.length_scale_m);
-  for (const std::size_t removed : out.abnormal) {
-    double mu = mean.AtFeatures(basis.block<1, 2>(static_cast<Eigen::Index>(removed), 2).transpose());
+  // k(x_i, p) at the readings kept, zero at the removed ones.
+  auto kept_kernel = [&](const Point2d& p) {
+    Eigen::VectorXd k = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     for (std::size_t i = 0; i < n; ++i) {
-      if (kept[i]) mu += sf2 * std::exp(-inv_2l2 * (x_m[i] - x_m[removed]).squaredNorm()) * alpha(static_cast<Eigen::Index>(i));
+      if (kept[i]) k(static_cast<Eigen::Index>(i)) = sf2 * std::exp(-inv_2l2 * (x_m[i] - p).squaredNorm());
     }
-    out.predicted_db.push_back(mu);
+    return k;
+  };
+  for (const std::size_t removed : out.abnormal) {
+    out.predicted_db.push_back(mean.AtFeatures(basis.block<1, 2>(static_cast<Eigen::Index>(removed), 2).transpose()) +
+                               kept_kernel(x_m[removed]).dot(alpha));
   }
   const double sn2 = hyper.noise_sigma_db * hyper.noise_sigma_db;
   out.fitted_db.resize(static_cast<Eigen::Index>(n));
@@ -308,24 +313,15 @@ AbnormalDetection DetectAbnormal(const std::vector<Point2d>& x_m, const Eigen::V
     out.query_heard.assign(query.points_m.size(), false);
     std::vector<Eigen::Index> candidates;
     for (Eigen::Index j = 0; j < q; ++j) {
-      double mu = mean.AtFeatures(features.row(j).transpose());
-      for (std::size_t i = 0; i < n; ++i) {
-        if (kept[i]) {
-          mu += sf2 * std::exp(-inv_2l2 * (x_m[i] - query.points_m[static_cast<std::size_t>(j)]).squaredNorm()) *
-                alpha(static_cast<Eigen::Index>(i));
-        }
-      }
+      const double mu = mean.AtFeatures(features.row(j).transpose()) +
+                        kept_kernel(query.points_m[static_cast<std::size_t>(j)]).dot(alpha);
       out.query_mean_db(j) = mu;
       if (mu - query.z * std::sqrt(sn2) * scale > query.floor_dbm) candidates.push_back(j);
     }
     if (!candidates.empty()) {
-      Eigen::MatrixXd k_star = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(candidates.size()));
+      Eigen::MatrixXd k_star(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(candidates.size()));
       for (std::size_t c = 0; c < candidates.size(); ++c) {
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!kept[i]) continue;
-          k_star(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
-              sf2 * std::exp(-inv_2l2 * (x_m[i] - query.points_m[static_cast<std::size_t>(candidates[c])]).squaredNorm());
-        }
+        k_star.col(static_cast<Eigen::Index>(c)) = kept_kernel(query.points_m[static_cast<std::size_t>(candidates[c])]);
       }
       const Eigen::VectorXd explained = inverse.Quadratic(k_star);
       for (std::size_t c = 0; c < candidates.size(); ++c) {

@@ -365,21 +365,19 @@ SignalRecoveryResult RecoverSignals(const SignalRecoveryInput& input, const Sign
     const auto ap = static_cast<std::size_t>(key.ap);
     std::vector<Point2d> x;
     std::vector<double> y;
+    HeardQuery query;  // the weak fills, with weak_in_range
+    const double floor = result.heard_floor_dbm[static_cast<std::size_t>(BandIndex(key.band))];
+    query.floor_dbm = floor;
+    query.z = params.weak_in_range_z;
     for (std::size_t i = 0; i < n; ++i) {
-      if (input.region_of_location[i] != key.region || !Usable(result.after_lost, i, ap, key.band, weak)) continue;
-      task_cells[t].push_back(i);
-      x.push_back(survey.locations_m()[i]);
-      y.push_back(result.after_lost.rssi_dbm(i, ap, key.band));
-    }
-    HeardQuery query;
-    if (const double floor = result.heard_floor_dbm[static_cast<std::size_t>(BandIndex(key.band))]; std::isfinite(floor)) {
-      query.floor_dbm = floor;
-      query.z = params.weak_in_range_z;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (input.region_of_location[i] == key.region && result.after_lost.provenance(i, ap, key.band) == Provenance::kFilledWeak) {
-          task_weak[t].push_back(i);
-          query.points_m.push_back(survey.locations_m()[i]);
-        }
+      if (input.region_of_location[i] != key.region) continue;
+      if (Usable(result.after_lost, i, ap, key.band, weak)) {
+        task_cells[t].push_back(i);
+        x.push_back(survey.locations_m()[i]);
+        y.push_back(result.after_lost.rssi_dbm(i, ap, key.band));
+      } else if (std::isfinite(floor) && result.after_lost.provenance(i, ap, key.band) == Provenance::kFilledWeak) {
+        task_weak[t].push_back(i);
+        query.points_m.push_back(survey.locations_m()[i]);
       }
     }
     DetectionTask& out = result.detection[t];
