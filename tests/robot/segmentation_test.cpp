@@ -162,6 +162,35 @@ TEST(Segmentation, CleansRaysAndSpeckleOfRawSlamMaps) {
   EXPECT_NE(LabelAt(result.regions, {1.8, 4.4}), 0);
 }
 
+TEST(Segmentation, ARoomSeenOnlyThroughSparseRaysIsSizedByWhatTheMapSaw) {
+  // The middle room (about 15 m2) seen as one laser ray in every four rows, unknown between them:
+  // cleaning closes the gaps into a solid room, but the map saw only a quarter of it (under the
+  // 4 m2 of min_region_area_m2), so it joins the corridor it was seen from. Fully seen, it is a room.
+  const OccupancyGrid seen = CorridorWithRooms(0.05);
+  OccupancyGrid glimpsed = seen;
+  int observed = 0;
+  for (int r = 0; r < seen.height_cells(); ++r) {
+    for (int c = 0; c < seen.width_cells(); ++c) {
+      const double x = (c + 0.5) * 0.05 - 0.2, y = (r + 0.5) * 0.05 - 0.2;
+      if (x < 4.1 || x >= 7.9 || y < 2.3 || seen.at({c, r}) != OccupancyGrid::kFree) continue;
+      if (r % 4 != 0) {
+        glimpsed.at({c, r}) = OccupancyGrid::kUnknown;
+      } else {
+        ++observed;
+      }
+    }
+  }
+  ASSERT_LT(observed * 0.05 * 0.05, SegmentationParams{}.min_region_area_m2);
+  const SegmentationResult full = SegmentMap(seen), sparse = SegmentMap(glimpsed);
+  EXPECT_EQ(full.region_count, 4);
+  EXPECT_NE(LabelAt(full.regions, {6.0, 4.0}), LabelAt(full.regions, {6.0, 1.0}));
+  EXPECT_EQ(sparse.region_count, 3);
+  EXPECT_NE(LabelAt(sparse.cleaned, {6.0, 4.1}), 0) << "cleaning should have closed the gaps between the rays";
+  const CellIndex on_ray{123, 84};  // x 6.0 m, y 4.0 m: a row the map saw
+  ASSERT_EQ(glimpsed.at(on_ray), OccupancyGrid::kFree);
+  EXPECT_EQ(sparse.regions.at(on_ray), LabelAt(sparse.regions, {6.0, 1.0}));
+}
+
 TEST(Segmentation, IsDeterministicAndRejectsBadInput) {
   const OccupancyGrid map = CorridorWithRooms(0.05);
   EXPECT_EQ(SegmentMap(map).regions.labels, SegmentMap(map).regions.labels);

@@ -184,13 +184,13 @@ class ZoneGraph {
 
   explicit ZoneGraph(int zones)
       : parent_(static_cast<std::size_t>(zones)), area_(parent_.size(), 0), contour_(parent_.size(), 0),
-        value_sum_(parent_.size(), 0.0), adjacency_(parent_.size()) {
+        value_sum_(parent_.size(), 0.0), observed_(parent_.size(), 0), adjacency_(parent_.size()) {
     std::iota(parent_.begin(), parent_.end(), 0);
   }
 
   // Builds the graph from zone labels (-1 = not free), the free-space image and the clearance
-  // (both metres).
-  static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& value, const cv::Mat& clearance, int zones) {
+  // (both metres), and the map's own free cells (`observed` != 0).
+  static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& value, const cv::Mat& clearance, const cv::Mat& observed, int zones) {
     ZoneGraph graph(zones);
     const int h = zone.rows, w = zone.cols;
     auto boundary = [&graph](int a, float va, int b, float vb) {
@@ -211,6 +211,7 @@ class ZoneGraph {
         if (a >= 0) {
           graph.area_[static_cast<std::size_t>(a)] += 1;
           graph.value_sum_[static_cast<std::size_t>(a)] += vrow[c];
+          graph.observed_[static_cast<std::size_t>(a)] += observed.at<std::uint8_t>(r, c) != 0;
         }
         boundary(a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
         boundary(a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f);
@@ -232,6 +233,9 @@ class ZoneGraph {
   bool IsRoot(int zone) const { return parent_[static_cast<std::size_t>(zone)] == zone; }
   int size() const { return static_cast<int>(parent_.size()); }
   std::int64_t area(int root) const { return area_[static_cast<std::size_t>(root)]; }
+  // Cells of the zone the map itself has free (not closed by cleaning): the size the small-zone
+  // rules judge, since a fan of laser rays closed into a solid area is large but little seen.
+  std::int64_t observed(int root) const { return observed_[static_cast<std::size_t>(root)]; }
   std::int64_t contour(int root) const { return contour_[static_cast<std::size_t>(root)]; }
   double value(int root) const {
     const auto z = static_cast<std::size_t>(root);
@@ -260,6 +264,7 @@ class ZoneGraph {
     area_[ia] += area_[ib];
     contour_[ia] += contour_[ib] - 2 * shared;
     value_sum_[ia] += value_sum_[ib];
+    observed_[ia] += observed_[ib];
     return a;
   }
 
@@ -285,6 +290,7 @@ class ZoneGraph {
   std::vector<std::int64_t> area_;
   std::vector<std::int64_t> contour_;
   std::vector<double> value_sum_;
+  std::vector<std::int64_t> observed_;
   std::vector<std::unordered_map<int, Edge>> adjacency_;
   std::unordered_set<int> dropped_;
 };
@@ -343,10 +349,10 @@ void MergeSimilar(ZoneGraph& graph, double passage_ratio, double value_ratio) {
 std::vector<int> SmallZonesSmallestFirst(const ZoneGraph& graph, std::int64_t max_cells) {
   std::vector<int> order;
   for (int z = 0; z < graph.size(); ++z) {
-    if (graph.IsRoot(z) && !graph.IsDropped(z) && graph.area(z) < max_cells) order.push_back(z);
+    if (graph.IsRoot(z) && !graph.IsDropped(z) && graph.observed(z) < max_cells) order.push_back(z);
   }
   std::sort(order.begin(), order.end(), [&graph](int x, int y) {
-    return graph.area(x) != graph.area(y) ? graph.area(x) < graph.area(y) : x < y;
+    return graph.observed(x) != graph.observed(y) ? graph.observed(x) < graph.observed(y) : x < y;
   });
   return order;
 }
@@ -368,7 +374,7 @@ std::pair<int, std::int64_t> LongestBoundaryNeighbour(const ZoneGraph& graph, in
 void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
   for (int z : SmallZonesSmallestFirst(graph, min_cells)) {
     const int root = graph.Find(z);
-    if (graph.area(root) >= min_cells || graph.IsDropped(root)) continue;
+    if (graph.observed(root) >= min_cells || graph.IsDropped(root)) continue;
     const int best = LongestBoundaryNeighbour(graph, root).first;
     if (best < 0) {
       graph.Drop(root);
@@ -383,7 +389,7 @@ void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
 void MergeFragments(ZoneGraph& graph, std::int64_t max_cells, double contour_fraction, double value_ratio) {
   for (int z : SmallZonesSmallestFirst(graph, max_cells)) {
     const int root = graph.Find(z);
-    if (root != z || graph.area(root) >= max_cells) continue;
+    if (root != z || graph.observed(root) >= max_cells) continue;
     const auto [best, length] = LongestBoundaryNeighbour(graph, root);
     if (best < 0 || static_cast<double>(length) < contour_fraction * static_cast<double>(graph.contour(root))) continue;
     const double low = std::min(graph.value(root), graph.value(best)), high = std::max(graph.value(root), graph.value(best));
@@ -559,11 +565,11 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     }
   }
   cv::Mat clearance_m = distance * res;
-  ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, zones);
   cv::Mat original_free(h, w, CV_8U);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) original_free.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 1 : 0;
   }
+  ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, original_free, zones);
   result.grouped = Relabel(graph, zone, cleaned, geometry);
   RemoveRipples(graph, params.ripple_contour_fraction);
   result.ripples_removed = Relabel(graph, zone, cleaned, geometry);

@@ -23,7 +23,10 @@
 ///      free-space value) and the values are within `merge_value_ratio`; doors keep rooms apart;
 ///   6. removal of tiny zones into the neighbour they share most boundary with; then small zones
 ///      that open wide onto a neighbour of similar value (clutter cutting a room of a raw map into
-///      pieces; a room behind a door shares only the door's width) merge into it.
+///      pieces; a room behind a door shares only the door's width) merge into it. A zone's size
+///      here counts only the map's own free cells, not those cleaning closed: a fan of laser rays
+///      into a room closes into a large area of which the map saw little (on the ROSE2 maps this
+///      took map_with_clutter from 25 to 14 segments for its 14 rooms).
 /// Every length is in metres, so the same parameters hold at any map resolution. The defaults were
 /// chosen once for all maps by a grid search on the development maps (shared/data/maps: ipa bare
 /// and furnished, ROSE2), maximising the mean MCC over all three sets together.
