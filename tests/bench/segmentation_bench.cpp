@@ -1,14 +1,17 @@
 // Benchmarks of AuF's initialization: the free-space image and the whole segmentation on the real
 // maps of ../shared/data/maps (ipa office_g is the 4.7 Mpx case the MAORIS reference could not
 // finish), and map discovery on the default floors. Built with the tests, never run as a test:
-// `build/tests/auf_bench_segmentation` (one thread; peak memory is printed as max_rss_mb).
+// `build/tests/auf_bench_segmentation` (one thread: OpenCV's parallel loops are switched off;
+// peak memory is printed as max_rss_mb). The segmentation benchmarks run every bare ipa map.
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
 #include <filesystem>
+#include <opencv2/core/utility.hpp>
 
 #include "auf/core/io/map_io.hpp"
 #include "auf/core/io/scenario_yaml.hpp"
@@ -22,6 +25,12 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// The speed targets are for one thread.
+const bool kOneThread = [] {
+  cv::setNumThreads(1);
+  return true;
+}();
 
 const fs::path kMaps = fs::path(AUF_SHARED_DATA_DIR) / "maps" / "ipa";
 
@@ -39,7 +48,11 @@ void BM_Segmentation(benchmark::State& state, const std::string& name) {
     return;
   }
   const auf::OccupancyGrid map = ReadIpaMap(name);
-  int regions = 0;
+  // The first call in a process, as `auf segment` makes it (its buffers are fresh pages); the
+  // iterations after it reuse the allocator's memory.
+  const auto start = std::chrono::steady_clock::now();
+  int regions = auf::robot::SegmentMap(map).region_count;
+  state.counters["first_call_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto _ : state) regions = auf::robot::SegmentMap(map).region_count;
   state.counters["regions"] = regions;
   state.counters["megapixels"] = static_cast<double>(map.cells().size()) / 1e6;
@@ -96,10 +109,20 @@ void BM_DiscoverDefaultFloor(benchmark::State& state) {
 }
 
 BENCHMARK_CAPTURE(BM_FreeSpaceImage, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Segmentation, Freiburg101_scan, std::string("Freiburg101_scan"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, Freiburg52_scan, std::string("Freiburg52_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, NLB, std::string("NLB"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, lab_a_scan, std::string("lab_a_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, lab_c_scan, std::string("lab_c_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, lab_f_scan, std::string("lab_f_scan"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, lab_intel, std::string("lab_intel"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, lab_ipa, std::string("lab_ipa"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, office_a, std::string("office_a"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Segmentation, office_b, std::string("office_b"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_d, std::string("office_d"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_e, std::string("office_e"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_i, std::string("office_i"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_DiscoverDefaultFloor)
     ->ArgsProduct({{0, 1}, {1, 2, 3, 4, 5, 6}})
     ->ArgNames({"floor", "seed"})

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 #include "auf/core/error.hpp"
 #include "grid_cv.hpp"
@@ -19,11 +20,37 @@ void FreeSpaceParams::Validate() const {
 
 namespace {
 
-// Side of the square blocks that bookkeeping runs on, in cells.
-constexpr int kBlockCells = 16;
 // Comparisons stay in cells with a small tolerance: float metres would decide boundary cells by
 // rounding.
 constexpr double kToleranceCells = 1e-3;
+
+// Per row, the next cell at or after x that is free and still has no value (w: none), as a
+// union-find over "next" pointers with path halving.
+class NextOpen {
+ public:
+  NextOpen(const cv::Mat& free_mask) : w_(free_mask.cols), next_(static_cast<std::size_t>(free_mask.rows) * (w_ + 1)) {
+    for (int r = 0; r < free_mask.rows; ++r) {
+      const std::uint8_t* row = free_mask.ptr<std::uint8_t>(r);
+      int* next = Row(r);
+      for (int c = 0; c < w_; ++c) next[c] = row[c] ? c : c + 1;
+      next[w_] = w_;
+    }
+  }
+  int Find(int r, int x) {
+    int* next = Row(r);
+    while (next[x] != x) {
+      next[x] = next[next[x]];
+      x = next[x];
+    }
+    return x;
+  }
+  void Close(int r, int x) { Row(r)[x] = x + 1; }
+
+ private:
+  int* Row(int r) { return next_.data() + static_cast<std::size_t>(r) * (w_ + 1); }
+  int w_;
+  std::vector<int> next_;
+};
 
 }  // namespace
 
@@ -35,76 +62,83 @@ ScalarField ComputeFreeSpaceImage(const OccupancyGrid& map, const FreeSpaceParam
 namespace detail {
 
 ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geometry, const FreeSpaceParams& params) {
-  params.Validate();
-  const int w = free_mask.cols, h = free_mask.rows;
-  AUF_CHECK(w == geometry.width_cells && h == geometry.height_cells) << "mask and geometry differ in size";
-  const double res = geometry.resolution_m;
   // Clearance of every cell centre (distance to the nearest non-free cell), in cells.
   cv::Mat clearance;
   cv::distanceTransform(free_mask, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  return FreeSpaceFromClearance(free_mask, clearance, geometry, params);
+}
+
+ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clearance, const GridGeometry& geometry,
+                                   const FreeSpaceParams& params) {
+  params.Validate();
+  const int w = free_mask.cols, h = free_mask.rows;
+  AUF_CHECK(w == geometry.width_cells && h == geometry.height_cells) << "mask and geometry differ in size";
+  AUF_CHECK(clearance.size() == free_mask.size() && clearance.type() == CV_32F) << "clearance and mask differ";
+  const double res = geometry.resolution_m;
+  const double step = params.level_step_m;
+  const double step_cells = step / res;
   ScalarField out;
   out.geometry = geometry;
   out.values.assign(out.geometry.size(), 0.0);
 
-  // Block bookkeeping: how many free cells of a block still wait for a value, and the largest
-  // clearance in the block (an upper bound on the radius of any disc centred there).
-  const int bw = (w + kBlockCells - 1) / kBlockCells, bh = (h + kBlockCells - 1) / kBlockCells;
-  cv::Mat waiting = cv::Mat::zeros(bh, bw, CV_32S);
-  cv::Mat block_max = cv::Mat::zeros(bh, bw, CV_32F);
+  // Each free cell is the centre of a disc of level k = its clearance in steps (rounded down),
+  // which covers the cells within k steps of it. A disc inside a neighbour's disc (the
+  // neighbour's radius is larger by at least their distance) adds nothing: only the others
+  // (about the medial axis) are painted.
+  cv::Mat level(h, w, CV_32S, cv::Scalar(0));
+  int top_level = 0;
   for (int r = 0; r < h; ++r) {
     const std::uint8_t* free_row = free_mask.ptr<std::uint8_t>(r);
     const float* clear_row = clearance.ptr<float>(r);
+    int* level_row = level.ptr<int>(r);
     for (int c = 0; c < w; ++c) {
       if (!free_row[c]) continue;
-      waiting.at<int>(r / kBlockCells, c / kBlockCells) += 1;
-      float& m = block_max.at<float>(r / kBlockCells, c / kBlockCells);
-      m = std::max(m, clear_row[c]);
+      level_row[c] = static_cast<int>(std::floor((clear_row[c] + kToleranceCells) / step_cells + 1e-9));
+      top_level = std::max(top_level, level_row[c]);
     }
   }
-  double max_clearance_cells = 0;
-  cv::minMaxLoc(clearance, nullptr, &max_clearance_cells);
-  cv::Mat assigned = cv::Mat::zeros(h, w, CV_8U);
-  const double step = params.level_step_m;
-  const int top_level = static_cast<int>(std::floor(max_clearance_cells * res / step + 1e-9));
-  for (int level = top_level; level >= 1; --level) {
-    const double radius = level * step;
-    const double radius_cells = radius / res;
-    // A block can receive this level only if it still waits and some block within reach holds a
-    // centre whose disc is this large.
-    const int reach_blocks = static_cast<int>(std::ceil((radius_cells + 1) / kBlockCells));
-    cv::Mat reach_max;
-    cv::dilate(block_max, reach_max,
-               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach_blocks + 1, 2 * reach_blocks + 1)));
-    cv::Mat active = (waiting > 0) & (reach_max >= radius_cells - kToleranceCells);
-    if (cv::countNonZero(active) == 0) continue;
-    cv::Mat block_labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(active, block_labels, stats, centroids, 8, CV_32S);
-    const int margin = static_cast<int>(std::ceil(radius_cells)) + 2;
-    for (int label = 1; label < n; ++label) {
-      // The cluster's cells, and around them every centre that could cover one.
-      const cv::Rect cells(stats.at<int>(label, cv::CC_STAT_LEFT) * kBlockCells,
-                           stats.at<int>(label, cv::CC_STAT_TOP) * kBlockCells,
-                           stats.at<int>(label, cv::CC_STAT_WIDTH) * kBlockCells,
-                           stats.at<int>(label, cv::CC_STAT_HEIGHT) * kBlockCells);
-      const cv::Rect inner = cells & cv::Rect(0, 0, w, h);
-      const cv::Rect roi = cv::Rect(inner.x - margin, inner.y - margin, inner.width + 2 * margin,
-                                    inner.height + 2 * margin) & cv::Rect(0, 0, w, h);
-      // Centres (clearance >= radius) become the zeros the distance transform measures to.
-      cv::Mat not_centres;
-      cv::threshold(clearance(roi), not_centres, radius_cells - kToleranceCells, 255, cv::THRESH_BINARY_INV);
-      not_centres.convertTo(not_centres, CV_8U);
-      cv::Mat distance_to_centre;
-      cv::distanceTransform(not_centres, distance_to_centre, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-      for (int r = inner.y; r < inner.y + inner.height; ++r) {
-        const std::uint8_t* free_row = free_mask.ptr<std::uint8_t>(r);
-        std::uint8_t* assigned_row = assigned.ptr<std::uint8_t>(r);
-        const float* distance_row = distance_to_centre.ptr<float>(r - roi.y);
-        for (int c = inner.x; c < inner.x + inner.width; ++c) {
-          if (!free_row[c] || assigned_row[c]) continue;
-          if (distance_row[c - roi.x] > radius_cells + kToleranceCells) continue;
-          assigned_row[c] = 1;
+  // A neighbour's disc holds this one when its level is higher by at least this many (cells
+  // apart / cells per level, rounded up): 1 or sqrt(2) cells.
+  const int ahead_side = static_cast<int>(std::ceil(1.0 / step_cells - 1e-12));
+  const int ahead_diagonal = static_cast<int>(std::ceil(std::sqrt(2.0) / step_cells - 1e-12));
+  std::vector<std::vector<cv::Point>> centres(static_cast<std::size_t>(top_level) + 1);
+  for (int r = 0; r < h; ++r) {
+    const int* row = level.ptr<int>(r);
+    const int* below = r > 0 ? level.ptr<int>(r - 1) : nullptr;
+    const int* above = r + 1 < h ? level.ptr<int>(r + 1) : nullptr;
+    for (int c = 0; c < w; ++c) {
+      const int k = row[c];
+      if (k < 1) continue;
+      const int side = k + ahead_side, diagonal = k + ahead_diagonal;
+      const bool left = c > 0, right = c + 1 < w;
+      bool held = (left && row[c - 1] >= side) || (right && row[c + 1] >= side);
+      if (!held && below) {
+        held = below[c] >= side || (left && below[c - 1] >= diagonal) || (right && below[c + 1] >= diagonal);
+      }
+      if (!held && above) {
+        held = above[c] >= side || (left && above[c - 1] >= diagonal) || (right && above[c + 1] >= diagonal);
+      }
+      if (!held) centres[static_cast<std::size_t>(k)].push_back({c, r});
+    }
+  }
+  // Largest discs first; each paints only cells without a value yet.
+  NextOpen open(free_mask);
+  for (int k = top_level; k >= 1; --k) {
+    const double radius = k * step;
+    const double reach = k * step_cells + kToleranceCells;
+    const double reach2 = reach * reach;
+    const int rows = static_cast<int>(std::floor(reach));
+    for (const cv::Point& centre : centres[static_cast<std::size_t>(k)]) {
+      for (int dr = -rows; dr <= rows; ++dr) {
+        const int r = centre.y + dr;
+        if (r < 0 || r >= h) continue;
+        int half = static_cast<int>(std::floor(std::sqrt(std::max(0.0, reach2 - dr * dr))));
+        while (static_cast<double>(half + 1) * (half + 1) + dr * dr <= reach2) ++half;
+        while (half > 0 && static_cast<double>(half) * half + dr * dr > reach2) --half;
+        const int last = std::min(w - 1, centre.x + half);
+        for (int c = open.Find(r, std::max(0, centre.x - half)); c <= last; c = open.Find(r, c + 1)) {
           out.values[out.geometry.Offset({c, r})] = radius;
-          waiting.at<int>(r / kBlockCells, c / kBlockCells) -= 1;
+          open.Close(r, c);
         }
       }
     }

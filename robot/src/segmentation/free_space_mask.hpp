@@ -11,5 +11,8 @@ namespace auf::robot::detail {
 
 /// Free-space image of `free_mask` (CV_8U, nonzero = free, Mat row r = grid row r) placed by `geometry`.
 ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geometry, const FreeSpaceParams& params);
+/// The same, given the mask's clearance (cv::distanceTransform, DIST_L2, precise, CV_32F, cells).
+ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clearance, const GridGeometry& geometry,
+                                   const FreeSpaceParams& params);
 
 }  // namespace auf::robot::detail

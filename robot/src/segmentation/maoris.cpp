@@ -193,12 +193,32 @@ class ZoneGraph {
   static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& value, const cv::Mat& clearance, const cv::Mat& observed, int zones) {
     ZoneGraph graph(zones);
     const int h = zone.rows, w = zone.cols;
-    auto boundary = [&graph](int a, float va, int b, float vb) {
+    // Boundary cells of one pair of zones come in runs (along a row, the zones above and below a
+    // level line): each run is added to the adjacency once.
+    struct Run {
+      int a = -1, b = -1;
+      std::int64_t length = 0;
+      float passage = 0;
+    };
+    Run across, along;
+    auto flush = [&graph](Run& run) {
+      if (run.length > 0) graph.AddEdge(run.a, run.b, run.length, run.passage);
+      run.length = 0;
+    };
+    auto boundary = [&graph, &flush](Run& run, int a, float va, int b, float vb) {
       if (a == b) return;
       if (a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
       if (b >= 0) graph.contour_[static_cast<std::size_t>(b)] += 1;
       if (a < 0 || b < 0) return;
-      graph.AddEdge(a, b, 1, std::min(va, vb));
+      if (run.length == 0 || run.a != a || run.b != b) {
+        flush(run);
+        run.a = a;
+        run.b = b;
+        run.passage = std::min(va, vb);
+      } else {
+        run.passage = std::max(run.passage, std::min(va, vb));
+      }
+      run.length += 1;
     };
     for (int r = 0; r < h; ++r) {
       const int* row = zone.ptr<int>(r);
@@ -206,19 +226,22 @@ class ZoneGraph {
       const float* vrow = value.ptr<float>(r);
       const float* crow = clearance.ptr<float>(r);
       const float* cup = r + 1 < h ? clearance.ptr<float>(r + 1) : nullptr;
+      const std::uint8_t* observed_row = observed.ptr<std::uint8_t>(r);
       for (int c = 0; c < w; ++c) {
         const int a = row[c];
         if (a >= 0) {
           graph.area_[static_cast<std::size_t>(a)] += 1;
           graph.value_sum_[static_cast<std::size_t>(a)] += vrow[c];
-          graph.observed_[static_cast<std::size_t>(a)] += observed.at<std::uint8_t>(r, c) != 0;
+          graph.observed_[static_cast<std::size_t>(a)] += observed_row[c] != 0;
         }
-        boundary(a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
-        boundary(a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f);
+        boundary(across, a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
+        boundary(along, a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f);
         if (c == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
         if (r == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
       }
     }
+    flush(across);
+    flush(along);
     return graph;
   }
 
@@ -241,7 +264,8 @@ class ZoneGraph {
     const auto z = static_cast<std::size_t>(root);
     return area_[z] > 0 ? value_sum_[z] / static_cast<double>(area_[z]) : 0.0;
   }
-  const std::unordered_map<int, Edge>& neighbours(int root) const { return adjacency_[static_cast<std::size_t>(root)]; }
+  using Adjacency = std::unordered_map<int, Edge>;
+  const Adjacency& neighbours(int root) const { return adjacency_[static_cast<std::size_t>(root)]; }
 
   // Merges two roots; returns the new root.
   int Merge(int a, int b) {
@@ -291,16 +315,21 @@ class ZoneGraph {
   std::vector<std::int64_t> contour_;
   std::vector<double> value_sum_;
   std::vector<std::int64_t> observed_;
-  std::vector<std::unordered_map<int, Edge>> adjacency_;
+  std::vector<Adjacency> adjacency_;
   std::unordered_set<int> dropped_;
 };
 
 // Step 4: ripples merge into a larger-valued neighbour they share enough contour with.
+// Passes in zone order until one merges nothing. A zone's decision depends only on itself, its
+// neighbours and their values, so a pass skips the zones no merge has touched since they were
+// last looked at (the same merges as looking at every zone, in the same order).
 void RemoveRipples(ZoneGraph& graph, double contour_fraction) {
+  std::vector<std::uint8_t> touched(static_cast<std::size_t>(graph.size()), 1);
   for (bool changed = true; changed;) {
     changed = false;
     for (int z = 0; z < graph.size(); ++z) {
-      if (!graph.IsRoot(z)) continue;
+      if (!graph.IsRoot(z) || !touched[static_cast<std::size_t>(z)]) continue;
+      touched[static_cast<std::size_t>(z)] = 0;
       int best = -1;
       std::int64_t best_length = 0;
       for (const auto& [n, edge] : graph.neighbours(z)) {
@@ -311,7 +340,10 @@ void RemoveRipples(ZoneGraph& graph, double contour_fraction) {
         }
       }
       if (best >= 0 && static_cast<double>(best_length) >= contour_fraction * static_cast<double>(graph.contour(z))) {
-        graph.Merge(z, best);
+        // The ripple's neighbours see a new zone in its place, of a value at least the ripple's;
+        // `best`'s other neighbours see it only lose value, which cannot make them merge.
+        for (const auto& [n, edge] : graph.neighbours(z)) touched[static_cast<std::size_t>(n)] = 1;
+        touched[static_cast<std::size_t>(graph.Merge(z, best))] = 1;
         changed = true;
       }
     }
@@ -402,16 +434,24 @@ RegionLabels Relabel(ZoneGraph& graph, const cv::Mat& zone, const cv::Mat& keep,
   RegionLabels out;
   out.geometry = geometry;
   out.labels.assign(geometry.size(), 0);
-  std::unordered_map<int, std::int32_t> ids;
+  // Each zone's root once (-1: dropped), then the cells in row-major order.
+  std::vector<int> root_of(static_cast<std::size_t>(graph.size()));
+  for (int z = 0; z < graph.size(); ++z) {
+    const int root = graph.Find(z);
+    root_of[static_cast<std::size_t>(z)] = graph.IsDropped(root) ? -1 : root;
+  }
+  std::vector<std::int32_t> id_of_root(root_of.size(), 0);
+  std::int32_t regions = 0;
   for (int r = 0; r < zone.rows; ++r) {
     const int* row = zone.ptr<int>(r);
     const std::uint8_t* keep_row = keep.ptr<std::uint8_t>(r);
     for (int c = 0; c < zone.cols; ++c) {
       if (row[c] < 0 || !keep_row[c]) continue;
-      const int root = graph.Find(row[c]);
-      if (graph.IsDropped(root)) continue;
-      auto [it, inserted] = ids.emplace(root, static_cast<std::int32_t>(ids.size() + 1));
-      out.labels[geometry.Offset({c, r})] = it->second;
+      const int root = root_of[static_cast<std::size_t>(row[c])];
+      if (root < 0) continue;
+      std::int32_t& id = id_of_root[static_cast<std::size_t>(root)];
+      if (id == 0) id = ++regions;
+      out.labels[geometry.Offset({c, r})] = id;
     }
   }
   return out;
@@ -458,7 +498,7 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   }
   FreeSpaceParams free_space_params;
   free_space_params.level_step_m = params.level_step_m;
-  result.free_space_m = detail::FreeSpaceFromMask(free_mask, geometry, free_space_params);
+  result.free_space_m = detail::FreeSpaceFromClearance(free_mask, distance, geometry, free_space_params);
 
   // Step 3: zones of equal value (4-connected). A door in a thin wall lets the discs of a room
   // bulge into the next one, so two rooms of equal value would touch through the doorway and form
@@ -511,6 +551,7 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     };
     // Cores, then the rest of each level zone grown from them breadth-first.
     std::vector<cv::Point> frontier;
+    frontier.reserve(static_cast<std::size_t>(cv::countNonZero(free_mask)));
     for (int r = 0; r < h; ++r) {
       for (int c = 0; c < w; ++c) {
         if (level.at<int>(r, c) >= 0 && strong.at<std::uint8_t>(r, c) && zone.at<int>(r, c) < 0) {
@@ -567,7 +608,9 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   cv::Mat clearance_m = distance * res;
   cv::Mat original_free(h, w, CV_8U);
   for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) original_free.at<std::uint8_t>(r, c) = map.at({c, r}) == OccupancyGrid::kFree ? 1 : 0;
+    const std::int8_t* cells = map.cells().data() + static_cast<std::size_t>(r) * w;
+    std::uint8_t* out = original_free.ptr<std::uint8_t>(r);
+    for (int c = 0; c < w; ++c) out[c] = cells[c] == OccupancyGrid::kFree ? 1 : 0;
   }
   ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, original_free, zones);
   result.grouped = Relabel(graph, zone, cleaned, geometry);

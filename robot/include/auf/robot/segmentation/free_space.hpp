@@ -5,10 +5,13 @@
 ///
 /// The naive construction paints a disc for every pixel: O(pixels * r^2). Here a pixel's value
 /// is the largest r such that it lies within r of a centre whose clearance is at least r (that
-/// centre's disc covers it, and no larger disc does); radii are processed from the largest down
-/// with exact distance transforms. Each level only visits the blocks that still have cells
-/// without a value and a large-enough centre within reach (mostly room corners and passages),
-/// so the cost is far below O(pixels * levels) on real maps (see the segmentation benchmark).
+/// centre's disc covers it, and no larger disc does). Only the centres whose disc no neighbour's
+/// disc holds are painted (a neighbour one cell away holds it when its radius is a cell larger:
+/// what is left lies about the medial axis, some 1-3 % of the cells), largest discs first, and a
+/// disc's row spans skip the cells painted already (per row, a union-find of the next cell
+/// without a value), so each cell is written once and a disc costs its rows, not its area. The
+/// result equals the naive painting exactly (tested). office_g (4.7 Mpx): 0.3 s, against 1.6 s
+/// with the distance transform per radius that came before (see the segmentation benchmark).
 
 #include <vector>
 
