@@ -54,7 +54,7 @@ OccupancyGrid ReadSegmentationMap(const fs::path& path, double resolution_m) {
 void RunSegment(const SegmentRequest& request, std::ostream& out) {
   const OccupancyGrid map = ReadSegmentationMap(request.map, request.resolution_m);
   const auto start = std::chrono::steady_clock::now();
-  const robot::SegmentationResult result = robot::SegmentMap(map, request.params);
+  const robot::SegmentationResult result = robot::SegmentMap(map, request.params, robot::SegmentationLayers::kRegionsOnly);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteLabelPng(result.regions, request.labels);
   out << request.map.filename().string() << ": " << map.width_cells() << "x" << map.height_cells() << " px at "
@@ -87,7 +87,8 @@ void RunPlan(const PlanRequest& request, std::ostream& out) {
   const auto start = std::chrono::steady_clock::now();
   const robot::InflationParams inflation_params;
   const robot::InflatedMap inflated = robot::InflateMap(map, inflation_params);
-  const robot::SegmentationResult segmentation = robot::SegmentMap(robot::ReachableMap(map, inflated));
+  const robot::SegmentationResult segmentation =
+      robot::SegmentMap(robot::ReachableMap(map, inflated), {}, robot::SegmentationLayers::kRegionsOnly);
   const auto planned = std::chrono::steady_clock::now();
   const robot::CoveragePlannerParams params;
   const robot::CoveragePlan plan = robot::PlanCoverage(segmentation.regions, inflated, params);
@@ -191,7 +192,7 @@ std::vector<EvaluatedMap> RunSegmentEval(const fs::path& dir, double resolution_
   for (const MapPair& pair : pairs) {
     const OccupancyGrid map = ReadSegmentationMap(pair.map, resolution_m);
     const auto start = std::chrono::steady_clock::now();
-    const robot::SegmentationResult result = robot::SegmentMap(map, params);
+    const robot::SegmentationResult result = robot::SegmentMap(map, params, robot::SegmentationLayers::kRegionsOnly);
     EvaluatedMap row;
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     row.set = pair.set;

@@ -50,12 +50,25 @@ void BM_Segmentation(benchmark::State& state, const std::string& name) {
   const auf::OccupancyGrid map = ReadIpaMap(name);
   // The first call in a process, as `auf segment` makes it (its buffers are fresh pages); the
   // iterations after it reuse the allocator's memory.
+  // Regions only, as `auf segment`, `plan` and `segment-eval` ask (the pipeline also keeps the
+  // stage layers for its figures: BM_SegmentationAllLayers).
+  const auto layers = auf::robot::SegmentationLayers::kRegionsOnly;
   const auto start = std::chrono::steady_clock::now();
-  int regions = auf::robot::SegmentMap(map).region_count;
+  int regions = auf::robot::SegmentMap(map, {}, layers).region_count;
   state.counters["first_call_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  for (auto _ : state) regions = auf::robot::SegmentMap(map).region_count;
+  for (auto _ : state) regions = auf::robot::SegmentMap(map, {}, layers).region_count;
   state.counters["regions"] = regions;
   state.counters["megapixels"] = static_cast<double>(map.cells().size()) / 1e6;
+  state.counters["max_rss_mb"] = auf::PeakResidentMegabytes();
+}
+
+void BM_SegmentationAllLayers(benchmark::State& state, const std::string& name) {
+  if (!fs::exists(kMaps / (name + ".png"))) {
+    state.SkipWithError("../shared/data/maps is absent");
+    return;
+  }
+  const auf::OccupancyGrid map = ReadIpaMap(name);
+  for (auto _ : state) benchmark::DoNotOptimize(auf::robot::SegmentMap(map).region_count);
   state.counters["max_rss_mb"] = auf::PeakResidentMegabytes();
 }
 
@@ -123,6 +136,8 @@ BENCHMARK_CAPTURE(BM_Segmentation, office_d, std::string("office_d"))->Unit(benc
 BENCHMARK_CAPTURE(BM_Segmentation, office_e, std::string("office_e"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, office_i, std::string("office_i"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_SegmentationAllLayers, office_i, std::string("office_i"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SegmentationAllLayers, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_DiscoverDefaultFloor)
     ->ArgsProduct({{0, 1}, {1, 2, 3, 4, 5, 6}})
     ->ArgNames({"floor", "seed"})

@@ -191,6 +191,22 @@ TEST(Segmentation, ARoomSeenOnlyThroughSparseRaysIsSizedByWhatTheMapSaw) {
   EXPECT_EQ(sparse.regions.at(on_ray), LabelAt(sparse.regions, {6.0, 1.0}));
 }
 
+TEST(Segmentation, RegionsOnlyGivesTheSameRegionsWithoutTheStageLayers) {
+  const OccupancyGrid map = CorridorWithRooms(0.05);
+  const SegmentationResult all = SegmentMap(map);
+  const SegmentationResult regions = SegmentMap(map, {}, SegmentationLayers::kRegionsOnly);
+  EXPECT_EQ(regions.regions.labels, all.regions.labels);
+  EXPECT_EQ(regions.region_count, all.region_count);
+  EXPECT_FALSE(all.free_space_m.values.empty());
+  EXPECT_FALSE(all.grouped.labels.empty());
+  EXPECT_TRUE(regions.free_space_m.values.empty());
+  EXPECT_TRUE(regions.distance_m.values.empty());
+  EXPECT_TRUE(regions.cleaned.labels.empty());
+  EXPECT_TRUE(regions.grouped.labels.empty());
+  EXPECT_TRUE(regions.ripples_removed.labels.empty());
+  EXPECT_TRUE(regions.merged.labels.empty());
+}
+
 TEST(Segmentation, IsDeterministicAndRejectsBadInput) {
   const OccupancyGrid map = CorridorWithRooms(0.05);
   EXPECT_EQ(SegmentMap(map).regions.labels, SegmentMap(map).regions.labels);

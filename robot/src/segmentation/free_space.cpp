@@ -65,22 +65,25 @@ ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geom
   // Clearance of every cell centre (distance to the nearest non-free cell), in cells.
   cv::Mat clearance;
   cv::distanceTransform(free_mask, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  return FreeSpaceFromClearance(free_mask, clearance, geometry, params);
-}
-
-ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clearance, const GridGeometry& geometry,
-                                   const FreeSpaceParams& params) {
   params.Validate();
-  const int w = free_mask.cols, h = free_mask.rows;
-  AUF_CHECK(w == geometry.width_cells && h == geometry.height_cells) << "mask and geometry differ in size";
-  AUF_CHECK(clearance.size() == free_mask.size() && clearance.type() == CV_32F) << "clearance and mask differ";
-  const double res = geometry.resolution_m;
-  const double step = params.level_step_m;
-  const double step_cells = step / res;
+  AUF_CHECK(free_mask.cols == geometry.width_cells && free_mask.rows == geometry.height_cells) << "mask and geometry differ in size";
+  const cv::Mat levels = FreeSpaceLevels(free_mask, clearance, params.level_step_m / geometry.resolution_m);
   ScalarField out;
   out.geometry = geometry;
   out.values.assign(out.geometry.size(), 0.0);
+  for (int r = 0; r < levels.rows; ++r) {
+    const int* row = levels.ptr<int>(r);
+    for (int c = 0; c < levels.cols; ++c) {
+      if (row[c] > 0) out.values[out.geometry.Offset({c, r})] = row[c] * params.level_step_m;
+    }
+  }
+  return out;
+}
 
+cv::Mat FreeSpaceLevels(const cv::Mat& free_mask, const cv::Mat& clearance, double step_cells) {
+  const int w = free_mask.cols, h = free_mask.rows;
+  AUF_CHECK(clearance.size() == free_mask.size() && clearance.type() == CV_32F) << "clearance and mask differ";
+  AUF_CHECK(step_cells > 0) << "level step of " << step_cells << " cells";
   // Each free cell is the centre of a disc of level k = its clearance in steps (rounded down),
   // which covers the cells within k steps of it. A disc inside a neighbour's disc (the
   // neighbour's radius is larger by at least their distance) adds nothing: only the others
@@ -121,10 +124,11 @@ ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clea
       if (!held) centres[static_cast<std::size_t>(k)].push_back({c, r});
     }
   }
-  // Largest discs first; each paints only cells without a value yet.
+  // The cells' own levels are done with: the same memory takes the painted ones. Largest discs
+  // first; each paints only cells without a value yet.
+  level.setTo(cv::Scalar(0));
   NextOpen open(free_mask);
   for (int k = top_level; k >= 1; --k) {
-    const double radius = k * step;
     const double reach = k * step_cells + kToleranceCells;
     const double reach2 = reach * reach;
     const int rows = static_cast<int>(std::floor(reach));
@@ -136,14 +140,15 @@ ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clea
         while (static_cast<double>(half + 1) * (half + 1) + dr * dr <= reach2) ++half;
         while (half > 0 && static_cast<double>(half) * half + dr * dr > reach2) --half;
         const int last = std::min(w - 1, centre.x + half);
+        int* level_row = level.ptr<int>(r);
         for (int c = open.Find(r, std::max(0, centre.x - half)); c <= last; c = open.Find(r, c + 1)) {
-          out.values[out.geometry.Offset({c, r})] = radius;
+          level_row[c] = k;
           open.Close(r, c);
         }
       }
     }
   }
-  return out;
+  return level;
 }
 
 }  // namespace detail

@@ -11,8 +11,9 @@ namespace auf::robot::detail {
 
 /// Free-space image of `free_mask` (CV_8U, nonzero = free, Mat row r = grid row r) placed by `geometry`.
 ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geometry, const FreeSpaceParams& params);
-/// The same, given the mask's clearance (cv::distanceTransform, DIST_L2, precise, CV_32F, cells).
-ScalarField FreeSpaceFromClearance(const cv::Mat& free_mask, const cv::Mat& clearance, const GridGeometry& geometry,
-                                   const FreeSpaceParams& params);
+/// The free-space image as levels: CV_32S, each cell's value in steps of `step_cells` cells (0
+/// outside free space), given the mask's clearance (cv::distanceTransform, DIST_L2, precise,
+/// CV_32F, cells).
+cv::Mat FreeSpaceLevels(const cv::Mat& free_mask, const cv::Mat& clearance, double step_cells);
 
 }  // namespace auf::robot::detail

@@ -188,9 +188,11 @@ class ZoneGraph {
     std::iota(parent_.begin(), parent_.end(), 0);
   }
 
-  // Builds the graph from zone labels (-1 = not free), the free-space image and the clearance
-  // (both metres), and the map's own free cells (`observed` != 0).
-  static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& value, const cv::Mat& clearance, const cv::Mat& observed, int zones) {
+  // Builds the graph from zone labels (-1 = not free), the free-space image as levels of `step`
+  // metres (< 0: none, value 0), the clearance (metres) and the map's own free cells
+  // (`observed` != 0).
+  static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& levels, double step, const cv::Mat& clearance,
+                              const cv::Mat& observed, int zones) {
     ZoneGraph graph(zones);
     const int h = zone.rows, w = zone.cols;
     // Boundary cells of one pair of zones come in runs (along a row, the zones above and below a
@@ -223,7 +225,7 @@ class ZoneGraph {
     for (int r = 0; r < h; ++r) {
       const int* row = zone.ptr<int>(r);
       const int* up = r + 1 < h ? zone.ptr<int>(r + 1) : nullptr;
-      const float* vrow = value.ptr<float>(r);
+      const int* level_row = levels.ptr<int>(r);
       const float* crow = clearance.ptr<float>(r);
       const float* cup = r + 1 < h ? clearance.ptr<float>(r + 1) : nullptr;
       const std::uint8_t* observed_row = observed.ptr<std::uint8_t>(r);
@@ -231,7 +233,7 @@ class ZoneGraph {
         const int a = row[c];
         if (a >= 0) {
           graph.area_[static_cast<std::size_t>(a)] += 1;
-          graph.value_sum_[static_cast<std::size_t>(a)] += vrow[c];
+          graph.value_sum_[static_cast<std::size_t>(a)] += static_cast<float>(std::max(level_row[c], 0) * step);
           graph.observed_[static_cast<std::size_t>(a)] += observed_row[c] != 0;
         }
         boundary(across, a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
@@ -459,7 +461,7 @@ RegionLabels Relabel(ZoneGraph& graph, const cv::Mat& zone, const cv::Mat& keep,
 
 }  // namespace
 
-SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params) {
+SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params, SegmentationLayers layers) {
   params.Validate();
   AUF_CHECK(!map.empty()) << "empty map";
   const int w = map.width_cells(), h = map.height_cells();
@@ -482,38 +484,53 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     }
     bridges = BridgeWallGaps(walls, free_mask, params, res);
   }
+  const bool all_layers = layers == SegmentationLayers::kAll;
   SegmentationResult result;
-  result.cleaned.geometry = geometry;
-  result.cleaned.labels.assign(geometry.size(), 0);
   cv::Mat distance;
   cv::distanceTransform(free_mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  result.distance_m.geometry = geometry;
-  result.distance_m.values.assign(geometry.size(), 0.0);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      const std::size_t at = geometry.Offset({c, r});
-      result.cleaned.labels[at] = free_mask.at<std::uint8_t>(r, c) ? 1 : 0;
-      result.distance_m.values[at] = distance.at<float>(r, c) * res;
+  if (all_layers) {
+    result.cleaned.geometry = geometry;
+    result.cleaned.labels.assign(geometry.size(), 0);
+    result.distance_m.geometry = geometry;
+    result.distance_m.values.assign(geometry.size(), 0.0);
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const std::size_t at = geometry.Offset({c, r});
+        result.cleaned.labels[at] = free_mask.at<std::uint8_t>(r, c) ? 1 : 0;
+        result.distance_m.values[at] = distance.at<float>(r, c) * res;
+      }
     }
   }
-  FreeSpaceParams free_space_params;
-  free_space_params.level_step_m = params.level_step_m;
-  result.free_space_m = detail::FreeSpaceFromClearance(free_mask, distance, geometry, free_space_params);
+  // The free-space image as levels (multiples of level_step_m).
+  const double step = params.level_step_m;
+  cv::Mat level = detail::FreeSpaceLevels(free_mask, distance, step / res);
+  if (all_layers) {
+    result.free_space_m.geometry = geometry;
+    result.free_space_m.values.assign(geometry.size(), 0.0);
+    for (int r = 0; r < h; ++r) {
+      const int* row = level.ptr<int>(r);
+      for (int c = 0; c < w; ++c) {
+        if (row[c] > 0) result.free_space_m.values[geometry.Offset({c, r})] = row[c] * step;
+      }
+    }
+  }
 
   // Step 3: zones of equal value (4-connected). A door in a thin wall lets the discs of a room
   // bulge into the next one, so two rooms of equal value would touch through the doorway and form
   // one zone: a zone is therefore grown from its cores (cells whose clearance is at least
   // merge_passage_ratio of the zone's value) and split where cores only meet through necks.
-  cv::Mat level(h, w, CV_32S), value(h, w, CV_32F);
+  // `level` becomes -1 off the free space.
   cv::Mat strong(h, w, CV_8U);
   for (int r = 0; r < h; ++r) {
+    int* level_row = level.ptr<int>(r);
+    const std::uint8_t* free_row = free_mask.ptr<std::uint8_t>(r);
+    const float* distance_row = distance.ptr<float>(r);
+    std::uint8_t* strong_row = strong.ptr<std::uint8_t>(r);
     for (int c = 0; c < w; ++c) {
-      const double v = result.free_space_m.values[geometry.Offset({c, r})];
-      value.at<float>(r, c) = static_cast<float>(v);
-      const bool is_free = free_mask.at<std::uint8_t>(r, c) != 0;
-      level.at<int>(r, c) = is_free ? static_cast<int>(std::lround(v / params.level_step_m)) : -1;
-      strong.at<std::uint8_t>(r, c) =
-          is_free && distance.at<float>(r, c) * res >= params.merge_passage_ratio * v - 1e-6 ? 1 : 0;
+      const double v = level_row[c] * step;
+      const bool is_free = free_row[c] != 0;
+      level_row[c] = is_free ? static_cast<int>(std::lround(v / step)) : -1;
+      strong_row[c] = is_free && distance_row[c] * res >= params.merge_passage_ratio * v - 1e-6 ? 1 : 0;
     }
   }
   cv::Mat zone(h, w, CV_32S, cv::Scalar(-1));
@@ -605,19 +622,20 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
       }
     }
   }
-  cv::Mat clearance_m = distance * res;
+  cv::Mat& clearance_m = distance;  // metres from here on
+  clearance_m *= res;
   cv::Mat original_free(h, w, CV_8U);
   for (int r = 0; r < h; ++r) {
     const std::int8_t* cells = map.cells().data() + static_cast<std::size_t>(r) * w;
     std::uint8_t* out = original_free.ptr<std::uint8_t>(r);
     for (int c = 0; c < w; ++c) out[c] = cells[c] == OccupancyGrid::kFree ? 1 : 0;
   }
-  ZoneGraph graph = ZoneGraph::FromLabels(zone, value, clearance_m, original_free, zones);
-  result.grouped = Relabel(graph, zone, cleaned, geometry);
+  ZoneGraph graph = ZoneGraph::FromLabels(zone, level, step, clearance_m, original_free, zones);
+  if (all_layers) result.grouped = Relabel(graph, zone, cleaned, geometry);
   RemoveRipples(graph, params.ripple_contour_fraction);
-  result.ripples_removed = Relabel(graph, zone, cleaned, geometry);
+  if (all_layers) result.ripples_removed = Relabel(graph, zone, cleaned, geometry);
   MergeSimilar(graph, params.merge_passage_ratio, params.merge_value_ratio);
-  result.merged = Relabel(graph, zone, cleaned, geometry);
+  if (all_layers) result.merged = Relabel(graph, zone, cleaned, geometry);
   RemoveTinyZones(graph, static_cast<std::int64_t>(std::ceil(params.min_region_area_m2 / (res * res))));
   MergeFragments(graph, static_cast<std::int64_t>(std::ceil(params.fragment_area_m2 / (res * res))),
                  params.fragment_contour_fraction, params.fragment_value_ratio);

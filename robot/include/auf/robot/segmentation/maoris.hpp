@@ -72,10 +72,16 @@ struct SegmentationResult {
   int region_count = 0;
 };
 
+/// Which layers of SegmentationResult SegmentMap fills: all of them (for the figures), or only
+/// `regions` and `region_count` (the others left empty: on a 3.4 Mpx map the stage layers are a
+/// third of the memory the segmentation touches, and a fresh page costs time).
+enum class SegmentationLayers { kAll, kRegionsOnly };
+
 /// Segments a map. Free cells are the map's free cells (ROS convention). Region ids are ordered
 /// by each region's first cell in row-major order, so equal inputs give equal labels.
 /// \throws ConfigError on bad params; EmptyCoverage when the map has no usable free space.
-SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params = {});
+SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams& params = {},
+                              SegmentationLayers layers = SegmentationLayers::kAll);
 
 /// Number of distinct nonzero labels.
 int CountRegions(const RegionLabels& labels);
