@@ -28,7 +28,7 @@ constexpr double kToleranceCells = 1e-3;
 // union-find over "next" pointers with path halving.
 class NextOpen {
  public:
-  NextOpen(const cv::Mat& free_mask) : w_(free_mask.cols), next_(static_cast<std::size_t>(free_mask.rows) * (w_ + 1)) {
+  explicit NextOpen(const cv::Mat& free_mask) : w_(free_mask.cols), next_(static_cast<std::size_t>(free_mask.rows) * (w_ + 1)) {
     for (int r = 0; r < free_mask.rows; ++r) {
       const std::uint8_t* row = free_mask.ptr<std::uint8_t>(r);
       int* next = Row(r);
@@ -62,11 +62,11 @@ ScalarField ComputeFreeSpaceImage(const OccupancyGrid& map, const FreeSpaceParam
 namespace detail {
 
 ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geometry, const FreeSpaceParams& params) {
+  params.Validate();
+  AUF_CHECK(free_mask.cols == geometry.width_cells && free_mask.rows == geometry.height_cells) << "mask and geometry differ in size";
   // Clearance of every cell centre (distance to the nearest non-free cell), in cells.
   cv::Mat clearance;
   cv::distanceTransform(free_mask, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  params.Validate();
-  AUF_CHECK(free_mask.cols == geometry.width_cells && free_mask.rows == geometry.height_cells) << "mask and geometry differ in size";
   const cv::Mat levels = FreeSpaceLevels(free_mask, clearance, params.level_step_m / geometry.resolution_m);
   ScalarField out;
   out.geometry = geometry;
