@@ -191,6 +191,82 @@ TEST(Segmentation, ARoomSeenOnlyThroughSparseRaysIsSizedByWhatTheMapSaw) {
   EXPECT_EQ(sparse.regions.at(on_ray), LabelAt(sparse.regions, {6.0, 1.0}));
 }
 
+// A map of width_m x height_m at `res` whose free cells are those `free(x, y)` says (x, y from a
+// 0.2 m margin); every other cell within 0.2 m of free space is wall, the rest unknown, as in a map
+// a robot built (solid blocks of wall would give the Hough transform lines in every direction).
+template <typename Free>
+OccupancyGrid BuiltMap(double width_m, double height_m, double res, Free free) {
+  OccupancyGrid map(static_cast<int>(std::lround(width_m / res)), static_cast<int>(std::lround(height_m / res)), res, {},
+                    OccupancyGrid::kUnknown);
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) {
+      if (free((c + 0.5) * res - 0.2, (r + 0.5) * res - 0.2)) map.at({c, r}) = OccupancyGrid::kFree;
+    }
+  }
+  const OccupancyGrid seen = map;
+  const int wall = static_cast<int>(std::lround(0.2 / res));
+  for (int r = 0; r < map.height_cells(); ++r) {
+    for (int c = 0; c < map.width_cells(); ++c) {
+      if (seen.at({c, r}) == OccupancyGrid::kFree) continue;
+      for (int dr = -wall; dr <= wall && map.at({c, r}) == OccupancyGrid::kUnknown; ++dr) {
+        for (int dc = -wall; dc <= wall; ++dc) {
+          const CellIndex q{c + dc, r + dr};
+          if (seen.Contains(q) && seen.at(q) == OccupancyGrid::kFree) {
+            map.at({c, r}) = OccupancyGrid::kOccupied;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return map;
+}
+
+TEST(Segmentation, CubiclesOpenOntoACorridorAreClosedAcrossTheirMouths) {
+  // A corridor (y in [0, 2) m, x in [0, 14) m) with a block of four doorless 3 x 2 m cubicles
+  // above it (x in [1, 13) m, between 0.1 m partitions, a back wall behind) and an aisle beside
+  // the block at each end; walls 0.2 m, at 0.05 m per cell.
+  const OccupancyGrid map = BuiltMap(14.4, 4.5, 0.05, [](double x, double y) {
+    const double in_cubicle = (x - 1.0) - 3.0 * std::floor((x - 1.0) / 3.0);
+    const bool corridor = x >= 0 && x < 14 && y >= 0 && y < 2;
+    const bool cubicle = x >= 1 && x < 13 && y >= 2 && y < 4.1 && in_cubicle >= 0.05 && in_cubicle < 2.95;
+    const bool aisle = ((x >= 0 && x < 0.75) || (x >= 13.25 && x < 14)) && y >= 2 && y < 4.1;
+    return corridor || cubicle || aisle;
+  });
+  const SegmentationResult result = SegmentMap(map);
+  EXPECT_EQ(result.region_count, 5);
+  std::set<std::int32_t> cubicles;
+  for (double x : {2.5, 5.5, 8.5, 11.5}) cubicles.insert(LabelAt(result.regions, {x, 3.2}));
+  EXPECT_EQ(cubicles.size(), 4u);
+  EXPECT_EQ(cubicles.count(LabelAt(result.regions, {7.0, 0.8})), 0u) << "a cubicle is part of the corridor";
+  SegmentationParams off;
+  off.alcove_max_width_m = 0;
+  EXPECT_LT(SegmentMap(map, off).region_count, 5);
+  SegmentationParams bad;
+  bad.alcove_min_depth_m = 3.0;  // beyond alcove_max_depth_m
+  EXPECT_THROW(SegmentMap(map, bad), ConfigError);
+  bad = {};
+  bad.alcove_min_width_m = 4.0;  // beyond alcove_max_width_m
+  EXPECT_THROW(SegmentMap(map, bad), ConfigError);
+}
+
+TEST(Segmentation, DoorsFacingEachOtherAcrossACorridorDoNotCutIt) {
+  // A 2 m corridor along x in [0, 16) m with 4 x 4 m rooms on both sides, their 0.9 m doors facing
+  // each other: the jambs on the two sides pair up as a mouth, but no wall stands behind it.
+  const OccupancyGrid map = BuiltMap(16.4, 10.8, 0.05, [](double x, double y) {
+    const double room_x = x - 4.0 * std::floor(x / 4.0);
+    const bool inside_x = x >= 0 && x < 16;
+    const bool corridor = inside_x && y >= 4.2 && y < 6.2;
+    const bool rooms = inside_x && room_x >= 0.1 && room_x < 3.9 && ((y >= 0 && y < 4.0) || (y >= 6.4 && y < 10.4));
+    const bool door = inside_x && std::abs(room_x - 2) < 0.45 && ((y >= 4.0 && y < 4.2) || (y >= 6.2 && y < 6.4));
+    return corridor || rooms || door;
+  });
+  const SegmentationResult result = SegmentMap(map);
+  EXPECT_EQ(result.region_count, 9);
+  const std::int32_t corridor = LabelAt(result.regions, {1.0, 5.2});
+  for (double x : {3.0, 6.0, 10.0, 15.0}) EXPECT_EQ(LabelAt(result.regions, {x, 5.2}), corridor) << "x = " << x;
+}
+
 TEST(Segmentation, RegionsOnlyGivesTheSameRegionsWithoutTheStageLayers) {
   const OccupancyGrid map = CorridorWithRooms(0.05);
   const SegmentationResult all = SegmentMap(map);

@@ -30,6 +30,13 @@ void SegmentationParams::Validate() const {
           "must be in (0, 10]");
   require(bridge_support_fraction > 0 && bridge_support_fraction <= 1, "bridge_support_fraction", bridge_support_fraction,
           "must be in (0, 1]");
+  require(alcove_max_width_m >= 0 && alcove_max_width_m <= 10, "alcove_max_width_m", alcove_max_width_m, "must be in [0, 10]");
+  require(alcove_max_width_m == 0 || (alcove_min_width_m > 0 && alcove_min_width_m <= alcove_max_width_m),
+          "alcove_min_width_m", alcove_min_width_m, "must be in (0, alcove_max_width_m]");
+  require(alcove_min_depth_m > 0 && alcove_min_depth_m <= alcove_max_depth_m, "alcove_min_depth_m", alcove_min_depth_m,
+          "must be in (0, alcove_max_depth_m]");
+  require(alcove_max_depth_m > 0 && alcove_max_depth_m <= 10, "alcove_max_depth_m", alcove_max_depth_m, "must be in (0, 10]");
+  require(alcove_min_wall_m > 0 && alcove_min_wall_m <= 10, "alcove_min_wall_m", alcove_min_wall_m, "must be in (0, 10]");
   require(level_step_m > 0 && level_step_m <= 1, "level_step_m", level_step_m, "must be in (0, 1]");
   require(ripple_contour_fraction > 0 && ripple_contour_fraction <= 1, "ripple_contour_fraction",
           ripple_contour_fraction, "must be in (0, 1]");
@@ -170,6 +177,94 @@ cv::Mat BridgeWallGaps(const cv::Mat& walls, cv::Mat& free_mask, const Segmentat
   return bridges;
 }
 
+// Step 1c: alcoves (cubicles and bays open onto a corridor) closed across their mouths. A mouth
+// joins the ends of two straight walls (probabilistic Hough transform over the wall cells, at
+// least alcove_min_wall_m long) that run the same way from it (within 12 degrees), the mouth
+// across them (within 15 degrees of square) and alcove_min_width_m to alcove_max_width_m wide,
+// with a wall behind it, along the walls, alcove_min_depth_m to alcove_max_depth_m away, and at
+// least 80 % of the mouth open. A wall's end is where open space follows the line four and five
+// cells on (the transform also cuts long walls into pieces, and may stop a line a few cells short
+// of a wall's end). Door jambs face each other and never pair; facing doors across a corridor pair
+// but have no wall behind. Returns the cells closed (255).
+cv::Mat CloseAlcoves(const cv::Mat& walls, cv::Mat& free_mask, const SegmentationParams& params, double res) {
+  cv::Mat closed = cv::Mat::zeros(free_mask.size(), CV_8U);
+  if (params.alcove_max_width_m <= 0) return closed;
+  const double cos_parallel = std::cos(12.0 * CV_PI / 180.0), sin_square = std::sin(15.0 * CV_PI / 180.0);
+  const int min_wall = std::max(2, Cells(params.alcove_min_wall_m, res));
+  std::vector<cv::Vec4i> lines;
+  cv::HoughLinesP(walls, lines, 1.0, CV_PI / 180.0, std::max(2, min_wall / 2), min_wall, 2);
+  // Each line's two ends, with the direction the wall runs from there.
+  struct End {
+    cv::Point2d at, along;
+    std::size_t line;
+  };
+  // A wall's end: where the line stops and open space follows it (the transform also breaks long
+  // walls into pieces; those ends go on as wall).
+  const int h = free_mask.rows, w = free_mask.cols;
+  auto free_beyond = [&](const cv::Point2d& at, const cv::Point2d& along) {
+    for (double t : {4.0, 5.0}) {
+      const cv::Point q(static_cast<int>(std::lround(at.x - along.x * t)), static_cast<int>(std::lround(at.y - along.y * t)));
+      if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || !free_mask.at<std::uint8_t>(q)) return false;
+    }
+    return true;
+  };
+  std::vector<End> ends;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const cv::Point2d a(lines[i][0], lines[i][1]), b(lines[i][2], lines[i][3]);
+    const cv::Point2d v = b - a;
+    const double length = std::hypot(v.x, v.y);
+    if (length < 1) continue;
+    if (free_beyond(a, v / length)) ends.push_back({a, v / length, i});
+    if (free_beyond(b, -v / length)) ends.push_back({b, -v / length, i});
+  }
+  // Ends sorted by x, so that each looks only at those within the widest mouth.
+  std::sort(ends.begin(), ends.end(), [](const End& x, const End& y) {
+    if (x.at.x != y.at.x) return x.at.x < y.at.x;
+    if (x.at.y != y.at.y) return x.at.y < y.at.y;
+    return x.line < y.line;
+  });
+  const double min_width = params.alcove_min_width_m / res, max_width = params.alcove_max_width_m / res;
+  const double min_depth = params.alcove_min_depth_m / res, max_depth = params.alcove_max_depth_m / res;
+  std::vector<cv::Point> mouth;
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    const End& e = ends[i];
+    for (std::size_t j = i + 1; j < ends.size() && ends[j].at.x - e.at.x <= max_width; ++j) {
+      const End& f = ends[j];
+      if (e.line == f.line || e.along.dot(f.along) < cos_parallel) continue;
+      const cv::Point2d across = f.at - e.at;
+      const double width = std::hypot(across.x, across.y);
+      if (width < min_width || width > max_width) continue;
+      const cv::Point2d unit = across / width;
+      if (std::abs(unit.dot(e.along)) > sin_square || std::abs(unit.dot(f.along)) > sin_square) continue;
+      // A wall behind the mouth.
+      cv::Point2d inward = e.along + f.along;
+      inward /= std::hypot(inward.x, inward.y);
+      const cv::Point2d middle = (e.at + f.at) * 0.5;
+      double depth = -1;
+      for (double t = 1; t <= max_depth; t += 1) {
+        const cv::Point q(static_cast<int>(std::lround(middle.x + inward.x * t)), static_cast<int>(std::lround(middle.y + inward.y * t)));
+        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) break;
+        if (!free_mask.at<std::uint8_t>(q)) {
+          depth = t;
+          break;
+        }
+      }
+      if (depth < min_depth) continue;
+      // The mouth crosses open space.
+      cv::LineIterator it(free_mask, cv::Point(static_cast<int>(std::lround(e.at.x)), static_cast<int>(std::lround(e.at.y))),
+                          cv::Point(static_cast<int>(std::lround(f.at.x)), static_cast<int>(std::lround(f.at.y))), 8);
+      mouth.clear();
+      for (int k = 0; k < it.count; ++k, ++it) {
+        if (free_mask.at<std::uint8_t>(it.pos())) mouth.push_back(it.pos());
+      }
+      if (static_cast<double>(mouth.size()) < 0.8 * it.count) continue;
+      for (const cv::Point& q : mouth) closed.at<std::uint8_t>(q) = 255;
+    }
+  }
+  free_mask.setTo(0, closed);
+  return closed;
+}
+
 // The zones of a segmentation and their adjacency, merged with a union-find. A zone's value is its
 // mean free-space value (a maximum would let the wider disc of a corridor junction speak for the
 // whole corridor); an edge's passage is the largest clearance on both sides of the shared
@@ -178,8 +273,9 @@ cv::Mat BridgeWallGaps(const cv::Mat& walls, cv::Mat& free_mask, const Segmentat
 class ZoneGraph {
  public:
   struct Edge {
-    std::int64_t length = 0;
+    std::int64_t length = 0;  ///< Open boundary cells.
     float passage = 0;
+    std::int64_t closed = 0;  ///< Boundary cells across a closed gap (door, alcove mouth): never an opening.
   };
 
   explicit ZoneGraph(int zones)
@@ -189,33 +285,35 @@ class ZoneGraph {
   }
 
   // Builds the graph from zone labels (-1 = not free), the free-space image as levels of `step`
-  // metres (< 0: none, value 0), the clearance (metres) and the map's own free cells
-  // (`observed` != 0).
+  // metres (< 0: none, value 0), the clearance (metres), the map's own free cells
+  // (`observed` != 0) and the cells closed across doors and alcove mouths (`closed`, may be empty).
   static ZoneGraph FromLabels(const cv::Mat& zone, const cv::Mat& levels, double step, const cv::Mat& clearance,
-                              const cv::Mat& observed, int zones) {
+                              const cv::Mat& observed, const cv::Mat& closed, int zones) {
     ZoneGraph graph(zones);
     const int h = zone.rows, w = zone.cols;
     // Boundary cells of one pair of zones come in runs (along a row, the zones above and below a
     // level line): each run is added to the adjacency once.
     struct Run {
       int a = -1, b = -1;
+      bool closed = false;
       std::int64_t length = 0;
       float passage = 0;
     };
     Run across, along;
     auto flush = [&graph](Run& run) {
-      if (run.length > 0) graph.AddEdge(run.a, run.b, run.length, run.passage);
+      if (run.length > 0) graph.AddEdge(run.a, run.b, run.closed ? 0 : run.length, run.passage, run.closed ? run.length : 0);
       run.length = 0;
     };
-    auto boundary = [&graph, &flush](Run& run, int a, float va, int b, float vb) {
+    auto boundary = [&graph, &flush](Run& run, int a, float va, int b, float vb, bool is_closed) {
       if (a == b) return;
       if (a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
       if (b >= 0) graph.contour_[static_cast<std::size_t>(b)] += 1;
       if (a < 0 || b < 0) return;
-      if (run.length == 0 || run.a != a || run.b != b) {
+      if (run.length == 0 || run.a != a || run.b != b || run.closed != is_closed) {
         flush(run);
         run.a = a;
         run.b = b;
+        run.closed = is_closed;
         run.passage = std::min(va, vb);
       } else {
         run.passage = std::max(run.passage, std::min(va, vb));
@@ -229,6 +327,8 @@ class ZoneGraph {
       const float* crow = clearance.ptr<float>(r);
       const float* cup = r + 1 < h ? clearance.ptr<float>(r + 1) : nullptr;
       const std::uint8_t* observed_row = observed.ptr<std::uint8_t>(r);
+      const std::uint8_t* closed_row = closed.empty() ? nullptr : closed.ptr<std::uint8_t>(r);
+      const std::uint8_t* closed_up = closed.empty() || r + 1 >= h ? nullptr : closed.ptr<std::uint8_t>(r + 1);
       for (int c = 0; c < w; ++c) {
         const int a = row[c];
         if (a >= 0) {
@@ -236,8 +336,10 @@ class ZoneGraph {
           graph.value_sum_[static_cast<std::size_t>(a)] += static_cast<float>(std::max(level_row[c], 0) * step);
           graph.observed_[static_cast<std::size_t>(a)] += observed_row[c] != 0;
         }
-        boundary(across, a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f);
-        boundary(along, a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f);
+        const bool here_closed = closed_row && closed_row[c];
+        boundary(across, a, crow[c], c + 1 < w ? row[c + 1] : -1, c + 1 < w ? crow[c + 1] : 0.0f,
+                 here_closed || (closed_row && c + 1 < w && closed_row[c + 1]));
+        boundary(along, a, crow[c], up ? up[c] : -1, up ? cup[c] : 0.0f, here_closed || (closed_up && closed_up[c]));
         if (c == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
         if (r == 0 && a >= 0) graph.contour_[static_cast<std::size_t>(a)] += 1;
       }
@@ -274,7 +376,7 @@ class ZoneGraph {
     if (adjacency_[static_cast<std::size_t>(a)].size() < adjacency_[static_cast<std::size_t>(b)].size()) std::swap(a, b);
     const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
     std::int64_t shared = 0;
-    if (auto it = adjacency_[ia].find(b); it != adjacency_[ia].end()) shared = it->second.length;
+    if (auto it = adjacency_[ia].find(b); it != adjacency_[ia].end()) shared = it->second.length + it->second.closed;
     adjacency_[ia].erase(b);
     for (const auto& [n, edge] : adjacency_[ib]) {
       if (n == a) continue;
@@ -282,6 +384,7 @@ class ZoneGraph {
       back.erase(b);
       Edge& forward = adjacency_[ia][n];
       forward.length += edge.length;
+      forward.closed += edge.closed;
       forward.passage = std::max(forward.passage, edge.passage);
       back[a] = forward;
     }
@@ -305,10 +408,11 @@ class ZoneGraph {
   bool IsDropped(int root) const { return dropped_.count(root) != 0; }
 
  private:
-  void AddEdge(int a, int b, std::int64_t length, float passage) {
+  void AddEdge(int a, int b, std::int64_t length, float passage, std::int64_t closed) {
     Edge& ab = adjacency_[static_cast<std::size_t>(a)][b];
     ab.length += length;
     ab.passage = std::max(ab.passage, passage);
+    ab.closed += closed;
     adjacency_[static_cast<std::size_t>(b)][a] = ab;
   }
 
@@ -391,14 +495,16 @@ std::vector<int> SmallZonesSmallestFirst(const ZoneGraph& graph, std::int64_t ma
   return order;
 }
 
-// The neighbour a root shares the longest boundary with (lowest id on ties; -1 if none) and that length.
-std::pair<int, std::int64_t> LongestBoundaryNeighbour(const ZoneGraph& graph, int root) {
+// The neighbour a root shares the longest boundary with (lowest id on ties; -1 if none) and that
+// length: the open boundary, or with `with_closed` all of it.
+std::pair<int, std::int64_t> LongestBoundaryNeighbour(const ZoneGraph& graph, int root, bool with_closed) {
   int best = -1;
   std::int64_t best_length = 0;
   for (const auto& [n, edge] : graph.neighbours(root)) {
-    if (edge.length > best_length || (edge.length == best_length && n < best)) {
+    const std::int64_t length = edge.length + (with_closed ? edge.closed : 0);
+    if (length > best_length || (length == best_length && n < best)) {
       best = n;
-      best_length = edge.length;
+      best_length = length;
     }
   }
   return {best, best_length};
@@ -409,7 +515,7 @@ void RemoveTinyZones(ZoneGraph& graph, std::int64_t min_cells) {
   for (int z : SmallZonesSmallestFirst(graph, min_cells)) {
     const int root = graph.Find(z);
     if (graph.observed(root) >= min_cells || graph.IsDropped(root)) continue;
-    const int best = LongestBoundaryNeighbour(graph, root).first;
+    const int best = LongestBoundaryNeighbour(graph, root, true).first;
     if (best < 0) {
       graph.Drop(root);
     } else {
@@ -424,7 +530,7 @@ void MergeFragments(ZoneGraph& graph, std::int64_t max_cells, double contour_fra
   for (int z : SmallZonesSmallestFirst(graph, max_cells)) {
     const int root = graph.Find(z);
     if (root != z || graph.observed(root) >= max_cells) continue;
-    const auto [best, length] = LongestBoundaryNeighbour(graph, root);
+    const auto [best, length] = LongestBoundaryNeighbour(graph, root, false);
     if (best < 0 || static_cast<double>(length) < contour_fraction * static_cast<double>(graph.contour(root))) continue;
     const double low = std::min(graph.value(root), graph.value(best)), high = std::max(graph.value(root), graph.value(best));
     if (low >= value_ratio * high - 1e-6) graph.Merge(root, best);
@@ -472,17 +578,18 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     throw EmptyCoverage("segmentation: the map has no free area of at least " + std::to_string(params.min_free_area_m2) + " m2");
   }
   cv::Mat free_mask = cleaned.clone();
-  cv::Mat bridges;  // empty unless doorways are closed
-  if (params.bridge_max_gap_m > 0) {
+  cv::Mat bridges;  // empty unless doorways or alcoves are closed
+  if (params.bridge_max_gap_m > 0 || params.alcove_max_width_m > 0) {
     // Wall cells: the map's occupied cells that cleaning left blocked (clutter is not a wall).
     cv::Mat walls(h, w, CV_8U);
     for (int r = 0; r < h; ++r) {
-      for (int c = 0; c < w; ++c) {
-        const bool occupied = map.cells()[static_cast<std::size_t>(r) * w + c] == OccupancyGrid::kOccupied;
-        walls.at<std::uint8_t>(r, c) = occupied && !cleaned.at<std::uint8_t>(r, c) ? 255 : 0;
-      }
+      const std::int8_t* cells = map.cells().data() + static_cast<std::size_t>(r) * w;
+      const std::uint8_t* cleaned_row = cleaned.ptr<std::uint8_t>(r);
+      std::uint8_t* wall_row = walls.ptr<std::uint8_t>(r);
+      for (int c = 0; c < w; ++c) wall_row[c] = cells[c] == OccupancyGrid::kOccupied && !cleaned_row[c] ? 255 : 0;
     }
     bridges = BridgeWallGaps(walls, free_mask, params, res);
+    bridges |= CloseAlcoves(walls, free_mask, params, res);
   }
   const bool all_layers = layers == SegmentationLayers::kAll;
   SegmentationResult result;
@@ -630,7 +737,7 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
     std::uint8_t* out = original_free.ptr<std::uint8_t>(r);
     for (int c = 0; c < w; ++c) out[c] = cells[c] == OccupancyGrid::kFree ? 1 : 0;
   }
-  ZoneGraph graph = ZoneGraph::FromLabels(zone, level, step, clearance_m, original_free, zones);
+  ZoneGraph graph = ZoneGraph::FromLabels(zone, level, step, clearance_m, original_free, bridges, zones);
   if (all_layers) result.grouped = Relabel(graph, zone, cleaned, geometry);
   RemoveRipples(graph, params.ripple_contour_fraction);
   if (all_layers) result.ripples_removed = Relabel(graph, zone, cleaned, geometry);

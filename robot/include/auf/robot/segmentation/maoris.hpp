@@ -11,6 +11,17 @@
 ///      moves the door cells between the corridor and the rooms, and with them the survey grids
 ///      and path (4030 -> 3945 grid points on the pipeline test's floor A); signal recovery's
 ///      abnormal-flag precision there fell from 0.48 to 0.40 over three seeds, unexplained yet;
+///      Alcoves are closed too (`alcove_max_width_m` > 0; on by default): cubicles and bays open
+///      onto a corridor, a mouth 1.5-3.2 m wide between the free ends of two parallel walls of at
+///      least 1.5 m that run the same way, with a wall 1-2.5 m behind it. The boundary across a
+///      closed door or mouth is no opening for the ripple and fragment rules below (a closed
+///      cubicle of 6 m2 shares a third of its contour with the corridor). On the shared maps it
+///      splits lab_a_scan's cubicle rows (31 -> 40 segments for 46 rooms, MCC 0.49 -> 0.67); the
+///      other maps move by at most 0.09 (lab_ipa_furnitures 0.785 -> 0.696, lab_f_scan 0.914 ->
+///      0.910, lab_a_scan_furnitures 0.49 -> 0.63): ipa bare 0.860 -> 0.872, furnished 0.826 ->
+///      0.831, ROSE2 unchanged (0.532); the generated default floors are unchanged. Chosen in a
+///      few runs on those maps: widths up to 3.5 m or depths up to 3.5 m cut corridor ends and
+///      office_e's bays (ipa 0.834 with 4 m and 3.5 m);
 ///   2. the free-space image (each cell = radius of the largest inscribed disc covering it);
 ///   3. grouping of connected cells of equal value into zones, grown from their cores (cells whose
 ///      clearance is at least merge_passage_ratio of the value), so that the discs of two rooms
@@ -48,6 +59,14 @@ struct SegmentationParams {
   double bridge_max_gap_m = 0.0;         ///< Gaps up to this long in a straight wall (doors) close (0 = off).
   double bridge_min_support_m = 1.0;     ///< Straight wall needed on each side of such a gap.
   double bridge_support_fraction = 0.7;  ///< Share of that length that must be wall cells.
+  /// Alcoves (cubicles, bays) closed across their mouths: the mouth between the ends of two
+  /// parallel walls of at least alcove_min_wall_m that run the same way, this wide, with a wall
+  /// behind within the depths below (0 = off).
+  double alcove_max_width_m = 3.2;
+  double alcove_min_width_m = 1.5;
+  double alcove_min_depth_m = 1.0;
+  double alcove_max_depth_m = 2.5;
+  double alcove_min_wall_m = 1.5;
   // --- segmentation ---
   double level_step_m = 0.05;            ///< Free-space radius quantisation.
   double ripple_contour_fraction = 0.30; ///< Share of contour with one neighbour that makes a ripple.
