@@ -191,8 +191,13 @@ cv::Mat CloseAlcoves(const cv::Mat& walls, cv::Mat& free_mask, const Segmentatio
   if (params.alcove_max_width_m <= 0) return closed;
   const double cos_parallel = std::cos(12.0 * CV_PI / 180.0), sin_square = std::sin(15.0 * CV_PI / 180.0);
   const int min_wall = std::max(2, Cells(params.alcove_min_wall_m, res));
+  // The wall cells within 0.3 m of free space: solid blocks of wall or of outside (a binary map's
+  // black) cost the transform time and give it lines in every direction.
+  cv::Mat near_walls;
+  cv::dilate(free_mask, near_walls, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * Cells(0.3, res) + 1, 2 * Cells(0.3, res) + 1)));
+  near_walls &= walls;
   std::vector<cv::Vec4i> lines;
-  cv::HoughLinesP(walls, lines, 1.0, CV_PI / 180.0, std::max(2, min_wall / 2), min_wall, 2);
+  cv::HoughLinesP(near_walls, lines, 1.0, CV_PI / 180.0, std::max(2, min_wall / 2), min_wall, 2);
   // Each line's two ends, with the direction the wall runs from there.
   struct End {
     cv::Point2d at, along;

@@ -16,11 +16,12 @@
 ///      least 1.5 m that run the same way, with a wall 1-2.5 m behind it. The boundary across a
 ///      closed door or mouth is no opening for the ripple and fragment rules below (a closed
 ///      cubicle of 6 m2 shares a third of its contour with the corridor). On the shared maps it
-///      splits lab_a_scan's cubicle rows (31 -> 40 segments for 46 rooms, MCC 0.49 -> 0.67); the
-///      other maps move by at most 0.09 (lab_ipa_furnitures 0.785 -> 0.696, lab_f_scan 0.914 ->
-///      0.910, lab_a_scan_furnitures 0.49 -> 0.63): ipa bare 0.860 -> 0.872, furnished 0.826 ->
-///      0.831, ROSE2 unchanged (0.532); the generated default floors are unchanged. Chosen in a
-///      few runs on those maps: widths up to 3.5 m or depths up to 3.5 m cut corridor ends and
+///      splits lab_a_scan's cubicle rows (31 -> 40 segments for 46 rooms, MCC 0.49 -> 0.67; its
+///      furnished map 0.49 -> 0.56); lab_f_scan and its furnished map lose 0.004, no other map
+///      moves: ipa bare 0.860 -> 0.872, furnished 0.826 -> 0.831, ROSE2 unchanged (0.532); the
+///      generated default floors are unchanged. The lines are found on the wall cells within
+///      0.3 m of free space (0.5 m: ROSE2's freiburg_building52 0.81 -> 0.75). Chosen in a few
+///      runs on those maps: widths up to 3.5-4 m or depths up to 3.5 m cut corridor ends and
 ///      office_e's bays (ipa 0.834 with 4 m and 3.5 m);
 ///   2. the free-space image (each cell = radius of the largest inscribed disc covering it);
 ///   3. grouping of connected cells of equal value into zones, grown from their cores (cells whose
