@@ -67,14 +67,18 @@ ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geom
   // Clearance of every cell centre (distance to the nearest non-free cell), in cells.
   cv::Mat clearance;
   cv::distanceTransform(free_mask, clearance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const cv::Mat levels = FreeSpaceLevels(free_mask, clearance, params.level_step_m / geometry.resolution_m);
+  return FreeSpaceFromLevels(FreeSpaceLevels(free_mask, clearance, params.level_step_m / geometry.resolution_m), geometry,
+                             params.level_step_m);
+}
+
+ScalarField FreeSpaceFromLevels(const cv::Mat& levels, const GridGeometry& geometry, double step_m) {
   ScalarField out;
   out.geometry = geometry;
   out.values.assign(out.geometry.size(), 0.0);
   for (int r = 0; r < levels.rows; ++r) {
     const int* row = levels.ptr<int>(r);
     for (int c = 0; c < levels.cols; ++c) {
-      if (row[c] > 0) out.values[out.geometry.Offset({c, r})] = row[c] * params.level_step_m;
+      if (row[c] > 0) out.values[out.geometry.Offset({c, r})] = row[c] * step_m;
     }
   }
   return out;

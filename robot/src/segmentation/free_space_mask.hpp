@@ -15,5 +15,7 @@ ScalarField FreeSpaceFromMask(const cv::Mat& free_mask, const GridGeometry& geom
 /// outside free space), given the mask's clearance (cv::distanceTransform, DIST_L2, precise,
 /// CV_32F, cells).
 cv::Mat FreeSpaceLevels(const cv::Mat& free_mask, const cv::Mat& clearance, double step_cells);
+/// Levels (FreeSpaceLevels) as metres: level x step_m, 0 where the level is 0 or less.
+ScalarField FreeSpaceFromLevels(const cv::Mat& levels, const GridGeometry& geometry, double step_m);
 
 }  // namespace auf::robot::detail

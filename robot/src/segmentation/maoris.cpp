@@ -616,16 +616,7 @@ SegmentationResult SegmentMap(const OccupancyGrid& map, const SegmentationParams
   // The free-space image as levels (multiples of level_step_m).
   const double step = params.level_step_m;
   cv::Mat level = detail::FreeSpaceLevels(free_mask, distance, step / res);
-  if (all_layers) {
-    result.free_space_m.geometry = geometry;
-    result.free_space_m.values.assign(geometry.size(), 0.0);
-    for (int r = 0; r < h; ++r) {
-      const int* row = level.ptr<int>(r);
-      for (int c = 0; c < w; ++c) {
-        if (row[c] > 0) result.free_space_m.values[geometry.Offset({c, r})] = row[c] * step;
-      }
-    }
-  }
+  if (all_layers) result.free_space_m = detail::FreeSpaceFromLevels(level, geometry, step);
 
   // Step 3: zones of equal value (4-connected). A door in a thin wall lets the discs of a room
   // bulge into the next one, so two rooms of equal value would touch through the doorway and form
