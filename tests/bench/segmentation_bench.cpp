@@ -85,9 +85,10 @@ void BM_FreeSpaceImage(benchmark::State& state, const std::string& name) {
 // Discovery of a default floor: wall time of the simulation, and the quality figures the issue
 // asks for (simulated exploration time, cell accuracies, pose error), per exploration seed. One
 // run decides little: a single false match or drift sets a run's wall figure, so the defaults
-// are judged on the seeds together (1-6; 7, 11 and 23 were those the earliest defaults were
+// are judged on the seeds together (1-8; 7, 11 and 23 were those the earliest defaults were
 // chosen on, and on them any change looked worse; 7-10 served once for a check of the version
-// before the odometry calibration against this one, README).
+// before the odometry calibration against this one; 7 and 8 were the runs that missed issue 5's
+// target before the online edges were rematched, README).
 void BM_DiscoverDefaultFloor(benchmark::State& state) {
   const auf::ScenarioParams scenario = auf::DefaultScenario();
   const int index = static_cast<int>(state.range(0));
@@ -139,7 +140,7 @@ BENCHMARK_CAPTURE(BM_Segmentation, office_g, std::string("office_g"))->Unit(benc
 BENCHMARK_CAPTURE(BM_SegmentationAllLayers, office_i, std::string("office_i"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SegmentationAllLayers, office_g, std::string("office_g"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_DiscoverDefaultFloor)
-    ->ArgsProduct({{0, 1}, {1, 2, 3, 4, 5, 6}})
+    ->ArgsProduct({{0, 1}, {1, 2, 3, 4, 5, 6, 7, 8}})
     ->ArgNames({"floor", "seed"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);

@@ -485,10 +485,12 @@ double MeanHeadingError(const DiscoveryResult& r) {
 }
 
 TEST(MapDiscovery, WallsAlongTheBuildingsAxesHoldTheHeading) {
-  // Around the big ring with three times the P3-DX model's heading noise and turn scale error,
-  // the scans' matches leave the map turned by 0.1-0.3 degrees (walls right 0.86 on seed 4). With
-  // each scan's axis walls as a heading measurement the headings stay within a few hundredths
-  // of a degree (measured 0.013-0.019 on seeds 1-4, against 0.15-0.29 without).
+  // Around the big ring with three times the P3-DX model's heading noise and turn scale error.
+  // With each scan's axis walls as a heading measurement the headings stay within a few
+  // hundredths of a degree (measured 0.012-0.018 on seeds 1-4, against 0.044-0.107 without).
+  // Before the graph's online edges were measured again by the laser alone
+  // (LoopClosureParams::rematch_online_edges) the headings were off by 0.15-0.29 degrees without
+  // the reference, and seed 4 had 76 % of its walls right against 97 %; now 97.5 % either way.
   const OccupancyGrid truth = BigRing();
   const Pose2d start{Point2d(1, 6), M_PI / 2};
   DiscoveryParams params;
@@ -506,13 +508,10 @@ TEST(MapDiscovery, WallsAlongTheBuildingsAxesHoldTheHeading) {
     EXPECT_GT(with.heading_axis_share, 0.8) << seed;
     EXPECT_NEAR(with.heading_axes_rad, 0.0, 0.001) << seed;
     EXPECT_LT(MeanHeadingError(with), 0.05 * M_PI / 180) << seed;
-    EXPECT_GT(MeanHeadingError(without), 0.1 * M_PI / 180) << seed;
+    EXPECT_GT(MeanHeadingError(without), 2 * MeanHeadingError(with)) << seed;
     EXPECT_GT(with.agreement.wall_cell_accuracy, 0.97) << seed;
     EXPECT_GT(with.agreement.wall_cell_accuracy, without.agreement.wall_cell_accuracy - 0.005) << seed;
     EXPECT_EQ(without.heading_measurements, 0) << seed;
-    if (seed == 4) {
-      EXPECT_LT(without.agreement.wall_cell_accuracy, with.agreement.wall_cell_accuracy - 0.05);
-    }
   }
 }
 
@@ -632,6 +631,52 @@ TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   // Deterministic.
   Rng again(11);
   EXPECT_EQ(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, DiscoveryParams{}, again).map.cells(), result.map.cells());
+}
+
+TEST(PoseGraphRefinement, OnlineEdgesSayWhatTheLaserSaysNotWhatADistortedOnlineMapSays) {
+  // Fifty scans along the comb's corridor, whose side corridors' walls pin the position along it.
+  // The online estimates are 1 % short along x, as online maps drawn by drifting estimates are
+  // (3F seed 8: 0.27 %), and each scan's online match used the walls of the scan five before it.
+  // The odometry is exact. Without the rematch each edge's value is the online estimates'
+  // relative pose, and the graph's odometry scale bends to them: the path stays 1 % short.
+  const OccupancyGrid truth = Comb();
+  const LaserParams laser;
+  Rng rng(3);
+  std::vector<MappedScan> scans;
+  std::vector<Pose2d> true_poses;
+  for (int k = 0; k < 50; ++k) {
+    const Pose2d at{Point2d(0.6 + 0.4 * k, 1.0), 0.0};
+    MappedScan m;
+    m.scan = SimulateLaserScan(truth, at, laser, rng);
+    m.odometry = at;
+    m.travel_m = 0.4 * k;
+    m.moved_m = k > 0 ? 0.4 : 0.0;
+    m.variance_m2 = 1e-4;
+    m.variance_rad2 = 1e-5;
+    m.online = Pose2d{Point2d(0.6 + 0.99 * 0.4 * k, 1.0), 0.0};
+    if (k > 0) {
+      const Eigen::Matrix3d information = Eigen::Vector3d(1e5, 1e5, 1e6).asDiagonal();
+      m.sources.push_back(ScanMatch::Source{std::max(0, k - 5), 200, information});
+    }
+    scans.push_back(m);
+    true_poses.push_back(at);
+  }
+  DiscoveryParams params;
+  const PoseGraphRefinement rematched = RefineWithPoseGraph(scans, 1.0, params);
+  params.loop_closure.rematch_online_edges = false;
+  const PoseGraphRefinement online = RefineWithPoseGraph(scans, 1.0, params);
+  ASSERT_EQ(rematched.poses.size(), scans.size());
+  double worst_rematched = 0, worst_online = 0;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    worst_rematched = std::max(worst_rematched, (rematched.poses[k].position_m - true_poses[k].position_m).norm());
+    worst_online = std::max(worst_online, (online.poses[k].position_m - true_poses[k].position_m).norm());
+  }
+  EXPECT_LT(worst_rematched, 0.03);  // measured 0.015
+  EXPECT_GT(worst_online, 0.1);  // 1 % of 19.6 m is 0.2 m
+  EXPECT_NEAR(rematched.scale, 1.0, 0.002);
+  EXPECT_LT(online.scale, 0.995);  // 0.9915
+  EXPECT_THROW(RefineWithPoseGraph({}, 1.0, params), InputError);
+  EXPECT_THROW(RefineWithPoseGraph(scans, 0.0, params), InputError);
 }
 
 TEST(MapDiscovery, LearnsHowLongItsOdometryReads) {

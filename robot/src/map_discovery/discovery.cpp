@@ -317,25 +317,6 @@ std::vector<Point2d> RobotFramePoints(const LaserScan& scan, const LaserParams& 
   return points;
 }
 
-// What the pose graph keeps of each mapped scan.
-struct MappedScan {
-  LaserScan scan;
-  Pose2d odometry;                 // the odometry's reading at the scan
-  double travel_m = 0;             // the odometry's distance driven so far
-  double moved_m = 0, turned_rad = 0;  // its path length and turning since the previous scan
-  double variance_m2 = 0, variance_rad2 = 0;  // the motion model's noise over that motion
-  Pose2d online;                   // the online estimate (after its scan-to-map match, if accepted)
-  std::vector<ScanMatch::Source> sources;  // that match's information by the scans that drew the walls matched
-};
-
-struct GraphRefinement {
-  std::vector<Pose2d> poses;
-  int closures = 0, closures_dropped = 0;
-  double axes_rad = 0, axis_share = 0;
-  int headings = 0;
-  double scale = 1;  // the graph's factor on the learned odometry scale
-};
-
 // The map-frame information of a match on (x, y, yaw) in the frame of the matched pose (the pose
 // graph's error frame): J^T Omega J with J = diag(R(yaw), 1).
 Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) {
@@ -344,12 +325,63 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
   return j.transpose() * information * j;
 }
 
-// The pose graph over the mapped scans (LoopClosureParams), built scan by scan from `start`:
-// each new scan is placed by its match to the one before (or its odometry), looks for closures
-// around that estimate, and the graph is solved whenever a closure disagrees with it, so that the
-// next candidates are searched around poses that the closures so far have corrected.
-GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double odometry_scale,
-                                    const DiscoveryParams& params) {
+// An online edge measured again by the laser alone (LoopClosureParams::rematch_online_edges):
+// `points` (the scan's end points, robot frame) matched against the walls of `source` alone,
+// drawn at its online pose, from the scan's online estimate `guess`. The prior only keeps the
+// directions the source's walls leave free where the guess has them (1 m: a hundredth of one
+// end point's pull). Rejected beyond 0.15 m or 0.03 rad from the guess (the online matches' own
+// gate is 0.06 m).
+//
+// Then once more from there with end points farther than 0.06 m from a wall left out (2 sigma of
+// the range noise beyond 10 m). At the matcher's 0.3 m, the end points just past a corner that
+// the source did not see match the nearest face it did see, 0.1-0.3 m away, and all pull the same
+// way: two scans of the 3F corridors 4 m apart, matched from their true relative pose, came out
+// 9 mm too close (0.23 %; 7.5 mm at 8 m apart), and with that gate 0.8 mm (0.1 mm at 8 m). Over
+// exploration seeds 1-8 the second pass took the walls right from 99.1 to 99.7 % (3F) and from
+// 98.9 to 99.7 % (6F); with 0.04 or 0.1 m instead 99.7 % as well.
+ScanMatch MatchSourceWalls(const MappedScan& source, const std::vector<Point2d>& points, const Pose2d& guess,
+                           int source_index, const DiscoveryParams& params) {
+  const double first_angle = -params.laser.fov_rad / 2, angle_step = params.laser.AngleStepRad();
+  // The wall map covers the source's returns, with a margin for the scan's points beyond them
+  // (those match nothing).
+  const double c = std::cos(source.online.yaw_rad), s = std::sin(source.online.yaw_rad);
+  Point2d lo = source.online.position_m, hi = lo;
+  for (const Point2d& q : RobotFramePoints(source.scan, params.laser, params.mapping_beam_stride, params.matching.max_range_m)) {
+    const Point2d p = source.online.position_m + Point2d(c * q.x() - s * q.y(), s * q.x() + c * q.y());
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Point2d margin(0.5, 0.5);
+  WallMap walls(lo - margin, hi - lo + 2 * margin);
+  AddScanToWallMap(walls, source.scan.ranges_m, source.online, first_angle, angle_step, params.mapping_beam_stride, 0.1,
+                   source_index);
+  ScanMatchParams m = params.matching;
+  m.prior_sigma_m = 1.0;
+  m.prior_sigma_rad = 0.05;
+  m.search_yaw_rad = 0;  // the guess is the online match's
+  m.search_xy_m = 0;
+  m.degenerate_min_points = 0;
+  m.min_inlier_fraction = 0;  // the source sees a part of what the scan sees
+  m.max_correction_m = 0.15;
+  m.max_correction_rad = 0.03;
+  m.relocalize_max_m = 0;
+  m.information_by_source = false;
+  const ScanMatch coarse = MatchScan(walls, points, guess, m);
+  if (!coarse.accepted) return coarse;
+  m.outlier_m = 0.06;
+  const ScanMatch fine = MatchScan(walls, points, coarse.pose, m);
+  return fine.accepted ? fine : coarse;
+}
+
+}  // namespace
+
+PoseGraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double odometry_scale,
+                                        const DiscoveryParams& params) {
+  params.Validate();
+  if (scans.empty()) throw InputError("<pose graph>", 0, "scans", "= 0: the graph needs at least one mapped scan");
+  if (!(std::isfinite(odometry_scale) && odometry_scale > 0)) {
+    throw InputError("<pose graph>", 0, "odometry_scale", "= " + std::to_string(odometry_scale) + ": must be finite and > 0");
+  }
   const LoopClosureParams& lc = params.loop_closure;
   const OdometryParams& od = params.odometry;
   const double first_angle = -params.laser.fov_rad / 2, angle_step = params.laser.AngleStepRad();
@@ -359,7 +391,7 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     return WallMap(centre - Point2d(reach, reach), Point2d(2 * reach, 2 * reach));
   };
   auto at = [](auto& v, int k) -> auto& { return v[static_cast<std::size_t>(k)]; };
-  GraphRefinement out;
+  PoseGraphRefinement out;
   // The heading reference: each scan's walls, the axes from the start scan's (the first scans'
   // when it sees too little), and whether the floor's walls run along them.
   const HeadingReferenceParams& hr = params.heading_reference;
@@ -430,12 +462,23 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
     // Each scan whose walls the online match used: an edge from it, with the information of the
     // end points that matched its walls (firm across a corridor and in heading, weak along it).
     int sources = 0;
+    std::vector<Point2d> points_k;  // the scan's end points, for the edges' rematches
+    if (lc.rematch_online_edges && !s.sources.empty()) {
+      points_k = RobotFramePoints(s.scan, params.laser, params.matching.beam_stride, params.matching.max_range_m);
+    }
     for (const ScanMatch::Source& source : s.sources) {  // most points first
       if (sources >= lc.max_sources_per_scan) break;
       if (source.source < 0 || source.source >= k || source.points < lc.min_source_points) continue;
       ++sources;
-      PoseGraphEdge edge{source.source, k, RelativePose(at(scans, source.source).online, s.online),
+      const MappedScan& from = at(scans, source.source);
+      PoseGraphEdge edge{source.source, k, RelativePose(from.online, s.online),
                          lc.online_information_scale * InPoseFrame(source.information, s.online.yaw_rad), lc.huber};
+      if (lc.rematch_online_edges) {
+        if (const ScanMatch own = MatchSourceWalls(from, points_k, s.online, source.source, params); own.accepted) {
+          edge.measured = RelativePose(from.online, own.pose);
+          edge.information = lc.online_information_scale * InPoseFrame(own.information, own.pose.yaw_rad);
+        }
+      }
       if (lc.online_weak_fraction > 0) edge.information = DropWeakPositionDirection(edge.information, lc.online_weak_fraction);
       graph.AddEdge(edge);
     }
@@ -515,6 +558,8 @@ GraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double
   out.scale = graph.scale();
   return out;
 }
+
+namespace {
 
 // The exploration planner's coarse lattice over the map: `factor` x `factor` map cells each.
 struct CoarseLattice {
@@ -1022,7 +1067,7 @@ DiscoveryResult DiscoverMap(const OccupancyGrid& truth, const Pose2d& start, con
   result.online_pose_error_mean_m = result.scans_mapped ? pose_error_sum / result.scans_mapped : 0.0;
   result.graph_odometry_scale = odometry_scale;  // unless the graph estimates it
   if (refine && mapped.size() > 1) {
-    const GraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
+    const PoseGraphRefinement refined = RefineWithPoseGraph(mapped, odometry_scale, params);
     result.loop_closures = refined.closures;
     result.loop_closures_dropped = refined.closures_dropped;
     result.heading_axes_rad = refined.axes_rad;

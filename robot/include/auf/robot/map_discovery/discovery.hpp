@@ -36,7 +36,9 @@ enum class ScanMatcher {
 /// scan is a node. Consecutive scans are joined by their odometry (the motion model's covariance,
 /// the learned scale). Each online scan-to-map match becomes edges from the scans that drew the
 /// walls it matched (ScanMatch::sources), with the information of the end points on each one's
-/// walls: firm across a corridor and in heading, weak along it. The graph is built scan by scan:
+/// walls: firm across a corridor and in heading, weak along it; each edge's value is measured
+/// again by matching the scan against that source's walls alone (rematch_online_edges), so that
+/// the edges carry what the laser says and not the online map's distortion. The graph is built scan by scan:
 /// every few scans the newest looks for a loop closure, a match against the neighbourhood of a
 /// scan mapped at least min_travel_m of driving earlier within search_radius_m of the graph's
 /// estimate, accepted only when the walls pin it in every direction; closures the graph disagrees
@@ -114,6 +116,23 @@ struct LoopClosureParams {
   /// seeds 7-10 on 3F 91.4 / 94.2 / 99.5 / 66.5 -> 93.0 / 93.2 / 99.3 / 97.5 %; the default run
   /// 3F 95.9 -> 97.1 %, 6F 94.0 -> 95.6 %. A fraction of 0.1 gave 6F of the default run 94.9 %.
   double online_weak_fraction = 0.5;
+  /// Each online edge's value measured again by the laser alone: the scan matched against its
+  /// source scan's own walls (drawn at the source's online pose) from its online estimate,
+  /// without the odometry prior, and the edge takes that relative pose and that match's
+  /// information. The online estimates are matches against the map that earlier estimates drew,
+  /// and that map is distorted: on 3F seed 8 the online path was 0.27 % short along x, and the
+  /// values of its 52 000 online edges 0.1 % short along x (in proportion to their length),
+  /// which the graph inherited: its map was 0.16 % short along x (11 cm at the far end, 93.2 %
+  /// of walls right) with its odometry scale within 0.02 % of the truth. (Without online edges
+  /// the same graph was 0.16 % long along x, 97.8 % of walls right.) A match that ends more than
+  /// 0.15 m or 0.03 rad from the online estimate keeps the online value (9 % of the edges). The
+  /// match is made twice, the second time without the end points farther than 0.06 m from the
+  /// source's walls (discovery.cpp, MatchSourceWalls: at the matcher's 0.3 m the points past a
+  /// corner the source did not see pull every match the same way). Exploration seeds 1-8 per
+  /// default floor, walls right (mean, worst run): 3F 97.4 %, 93.0 % -> 99.7 %, 99.4 % (one pass:
+  /// 99.1 %, 98.5 %); 6F 98.7 %, 96.9 % -> 99.7 %, 99.2 % (one pass: 98.9 %, 96.1 %). Free cells
+  /// 97.8 -> 98.2 % and 98.2 -> 98.4 %; mean pose error 5.4 -> 2.1 cm and 4.9 -> 2.6 cm.
+  bool rematch_online_edges = true;
   PoseGraphParams optimizer;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
@@ -265,6 +284,34 @@ struct DiscoveryResult {
   /// prediction was off, scan to scan.
   double match_correction_mean_m = 0;
 };
+
+/// What the pose graph keeps of each scan the exploration mapped.
+struct MappedScan {
+  LaserScan scan;
+  Pose2d odometry;                 ///< The odometry's reading at the scan.
+  double travel_m = 0;             ///< The odometry's distance driven so far.
+  double moved_m = 0, turned_rad = 0;          ///< Its path length and turning since the previous scan.
+  double variance_m2 = 0, variance_rad2 = 0;  ///< The motion model's noise over that motion.
+  Pose2d online;                   ///< The online estimate (after its scan-to-map match, if accepted).
+  std::vector<ScanMatch::Source> sources;  ///< That match's information by the scans that drew the walls matched.
+};
+
+/// The pose graph's solution over the mapped scans.
+struct PoseGraphRefinement {
+  std::vector<Pose2d> poses;       ///< One per mapped scan.
+  int closures = 0, closures_dropped = 0;
+  double axes_rad = 0, axis_share = 0;  ///< The heading reference (DiscoveryResult::heading_*).
+  int headings = 0;
+  double scale = 1;                ///< The graph's factor on the learned odometry scale.
+};
+
+/// The pose graph over the mapped scans (LoopClosureParams), as DiscoverMap runs it after the
+/// exploration; `odometry_scale` is the learned calibration the odometry is read at. The graph
+/// is built scan by scan from the first: each new scan is placed by its online estimate relative
+/// to the one before, looks for closures around that estimate, and the graph is solved whenever
+/// a closure disagrees with it. 	hrows ConfigError on bad params, InputError without scans.
+PoseGraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double odometry_scale,
+                                        const DiscoveryParams& params);
 
 /// Where the default floors' exploration starts: the centre of the plan's first corridor or
 /// square (the lobby a robot is put down in), else the plan's centre.
