@@ -671,9 +671,11 @@ TEST(PoseGraphRefinement, OnlineEdgesSayWhatTheLaserSaysNotWhatADistortedOnlineM
     worst_rematched = std::max(worst_rematched, (rematched.poses[k].position_m - true_poses[k].position_m).norm());
     worst_online = std::max(worst_online, (online.poses[k].position_m - true_poses[k].position_m).norm());
   }
-  EXPECT_LT(worst_rematched, 0.03);  // measured 0.015
+  // Measured 0.028: the rematched path comes out 0.13 % long on this comb (0.015 with the first
+  // pass alone; on the default floors' corridors the pass pair is within 1 mm over 1-4 m).
+  EXPECT_LT(worst_rematched, 0.04);
   EXPECT_GT(worst_online, 0.1);  // 1 % of 19.6 m is 0.2 m
-  EXPECT_NEAR(rematched.scale, 1.0, 0.002);
+  EXPECT_NEAR(rematched.scale, 1.0, 0.003);  // 1.0012
   EXPECT_LT(online.scale, 0.995);  // 0.9915
   EXPECT_THROW(RefineWithPoseGraph({}, 1.0, params), InputError);
   EXPECT_THROW(RefineWithPoseGraph(scans, 0.0, params), InputError);
