@@ -7,10 +7,12 @@
 #include <vector>
 
 #include "auf/core/error.hpp"
+#include "auf/core/io/scenario_yaml.hpp"
 #include "auf/robot/map_discovery/discovery.hpp"
 #include "auf/robot/map_discovery/laser.hpp"
 #include "auf/robot/map_discovery/scan_matcher.hpp"
 #include "auf/robot/map_discovery/wall_lines.hpp"
+#include "auf/robot/world/ap_placement.hpp"
 
 namespace auf::robot {
 namespace {
@@ -679,6 +681,47 @@ TEST(PoseGraphRefinement, OnlineEdgesSayWhatTheLaserSaysNotWhatADistortedOnlineM
   EXPECT_LT(online.scale, 0.995);  // 0.9915
   EXPECT_THROW(RefineWithPoseGraph({}, 1.0, params), InputError);
   EXPECT_THROW(RefineWithPoseGraph(scans, 0.0, params), InputError);
+}
+
+TEST(PoseGraphRefinement, TheSecondRematchPassTakesOutTheCornersPull) {
+  // Along the default 3F floor's middle corridor, past its junctions, with exact online estimates
+  // and odometry: each edge from the scan 4 m back. In one pass the end points just past a corner
+  // that the source did not see match the nearest face it saw and pull every edge short (9 mm in
+  // 4 m on these corridors), and the graph's scale follows them; the second pass drops them.
+  const ScenarioParams scenario = DefaultScenario();
+  Rng floor_rng(scenario.seed);
+  const Floor floor = GenerateFloor(scenario.floors[0], 0, floor_rng);
+  const LaserParams laser;
+  Rng rng(5);
+  std::vector<MappedScan> scans;
+  std::vector<Pose2d> true_poses;
+  for (int k = 0; k < 80; ++k) {
+    const Pose2d at{Point2d(14.0 + 0.4 * k, 45.0), 0.0};
+    ASSERT_EQ(floor.map.at(*floor.map.CellAt(at.position_m)), OccupancyGrid::kFree) << k;
+    MappedScan m;
+    m.scan = SimulateLaserScan(floor.map, at, laser, rng);
+    m.odometry = at;
+    m.travel_m = 0.4 * k;
+    m.moved_m = k > 0 ? 0.4 : 0.0;
+    m.variance_m2 = 1e-4;
+    m.variance_rad2 = 1e-5;
+    m.online = at;
+    if (k > 0) m.sources.push_back(ScanMatch::Source{std::max(0, k - 10), 200, Eigen::Vector3d(1e5, 1e5, 1e6).asDiagonal()});
+    scans.push_back(m);
+    true_poses.push_back(at);
+  }
+  DiscoveryParams params;
+  params.heading_reference.enabled = false;
+  const PoseGraphRefinement two = RefineWithPoseGraph(scans, 1.0, params);
+  params.loop_closure.rematch_outlier_m = 0;
+  const PoseGraphRefinement one = RefineWithPoseGraph(scans, 1.0, params);
+  const double end_two = two.poses.back().position_m.x() - true_poses.back().position_m.x();
+  const double end_one = one.poses.back().position_m.x() - true_poses.back().position_m.x();
+  EXPECT_LT(std::abs(end_two), 0.01);  // measured +2.7 mm at 31.6 m
+  EXPECT_LT(end_one, -0.015);          // -22 mm: every edge pulled short
+  EXPECT_NEAR(two.scale, 1.0, 0.0003);  // 1.00008 (one pass: 0.99936)
+  params.loop_closure.rematch_outlier_m = -0.1;
+  EXPECT_THROW(params.Validate(), ConfigError);
 }
 
 TEST(MapDiscovery, LearnsHowLongItsOdometryReads) {

@@ -34,6 +34,7 @@ void LoopClosureParams::Validate() const {
           "must be finite and >= 0");
   require(online_weak_fraction >= 0 && online_weak_fraction <= 1, "online_weak_fraction", online_weak_fraction,
           "must be in [0, 1]");
+  require(rematch_outlier_m >= 0 && rematch_outlier_m <= 1, "rematch_outlier_m", rematch_outlier_m, "must be in [0, 1]");
   require(candidates_per_scan >= 0, "candidates_per_scan", candidates_per_scan, "must be >= 0");
   require(submap_scans >= 0, "submap_scans", submap_scans, "must be >= 0");
   require(search_xy_m >= 0 && search_xy_step_m > 0, "search_xy_m", search_xy_m, "must be >= 0 with a step > 0");
@@ -332,8 +333,8 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
 // end point's pull). Rejected beyond 0.15 m or 0.03 rad from the guess (the online matches' own
 // gate is 0.06 m).
 //
-// Then once more from there with end points farther than 0.06 m from a wall left out (2 sigma of
-// the range noise beyond 10 m). At the matcher's 0.3 m, the end points just past a corner that
+// Then once more from there with end points farther than rematch_outlier_m from a wall left out.
+// At the matcher's 0.3 m, the end points just past a corner that
 // the source did not see match the nearest face it did see, 0.1-0.3 m away, and all pull the same
 // way: two scans of the 3F corridors 4 m apart, matched from their true relative pose, came out
 // 9 mm too close (0.23 %; 7.5 mm at 8 m apart), and with that gate 0.8 mm (0.1 mm at 8 m). Over
@@ -367,8 +368,8 @@ ScanMatch MatchSourceWalls(const MappedScan& source, const std::vector<Point2d>&
   m.relocalize_max_m = 0;
   m.information_by_source = false;
   const ScanMatch coarse = MatchScan(walls, points, guess, m);
-  if (!coarse.accepted) return coarse;
-  m.outlier_m = 0.06;
+  if (!coarse.accepted || params.loop_closure.rematch_outlier_m <= 0) return coarse;
+  m.outlier_m = params.loop_closure.rematch_outlier_m;
   const ScanMatch fine = MatchScan(walls, points, coarse.pose, m);
   return fine.accepted ? fine : coarse;
 }

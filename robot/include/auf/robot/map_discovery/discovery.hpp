@@ -126,13 +126,17 @@ struct LoopClosureParams {
   /// of walls right) with its odometry scale within 0.02 % of the truth. (Without online edges
   /// the same graph was 0.16 % long along x, 97.8 % of walls right.) A match that ends more than
   /// 0.15 m or 0.03 rad from the online estimate keeps the online value (9 % of the edges). The
-  /// match is made twice, the second time without the end points farther than 0.06 m from the
-  /// source's walls (discovery.cpp, MatchSourceWalls: at the matcher's 0.3 m the points past a
-  /// corner the source did not see pull every match the same way). Exploration seeds 1-8 per
+  /// match is made twice, the second time without the end points farther than
+  /// rematch_outlier_m from the source's walls (discovery.cpp, MatchSourceWalls: at the matcher's
+  /// 0.3 m the points past a corner the source did not see pull every match the same way).
+  /// Exploration seeds 1-8 per
   /// default floor, walls right (mean, worst run): 3F 97.4 %, 93.0 % -> 99.7 %, 99.4 % (one pass:
   /// 99.1 %, 98.5 %); 6F 98.7 %, 96.9 % -> 99.7 %, 99.2 % (one pass: 98.9 %, 96.1 %). Free cells
   /// 97.8 -> 98.2 % and 98.2 -> 98.4 %; mean pose error 5.4 -> 2.1 cm and 4.9 -> 2.6 cm.
   bool rematch_online_edges = true;
+  /// The second pass's outlier gate (metres; 0 = one pass at ScanMatchParams::outlier_m): 2 sigma
+  /// of the range noise beyond 10 m. 0.04 and 0.1 m gave the same walls to 0.1 %.
+  double rematch_outlier_m = 0.06;
   PoseGraphParams optimizer;
   void Validate() const;             ///< Throws ConfigError naming the field.
 };
