@@ -635,34 +635,37 @@ TEST(MapDiscovery, ExploresAHallAndItsBackRoom) {
   EXPECT_EQ(DiscoverMap(truth, Pose2d{Point2d(2.0, 3.0), 0.0}, DiscoveryParams{}, again).map.cells(), result.map.cells());
 }
 
+// `count` scans 0.4 m apart along +x from `start` on `truth`, with exact odometry (so `odometry`
+// is also the true pose); each one's online estimate lies `online_scale` times its true distance
+// from the start, and its online match used the walls of the scan `back` before it (one source,
+// firm in every direction).
+std::vector<MappedScan> ScansAlongX(const OccupancyGrid& truth, const Point2d& start, int count, double online_scale,
+                                    int back, Rng& rng) {
+  std::vector<MappedScan> scans;
+  for (int k = 0; k < count; ++k) {
+    const Pose2d at{start + Point2d(0.4 * k, 0.0), 0.0};
+    MappedScan m;
+    m.scan = SimulateLaserScan(truth, at, LaserParams{}, rng);
+    m.odometry = at;
+    m.travel_m = 0.4 * k;
+    m.moved_m = k > 0 ? 0.4 : 0.0;
+    m.variance_m2 = 1e-4;
+    m.variance_rad2 = 1e-5;
+    m.online = Pose2d{start + Point2d(online_scale * 0.4 * k, 0.0), 0.0};
+    if (k > 0) m.sources.push_back(ScanMatch::Source{std::max(0, k - back), 200, Eigen::Vector3d(1e5, 1e5, 1e6).asDiagonal()});
+    scans.push_back(m);
+  }
+  return scans;
+}
+
 TEST(PoseGraphRefinement, OnlineEdgesSayWhatTheLaserSaysNotWhatADistortedOnlineMapSays) {
   // Fifty scans along the comb's corridor, whose side corridors' walls pin the position along it.
   // The online estimates are 1 % short along x, as online maps drawn by drifting estimates are
   // (3F seed 8: 0.27 %), and each scan's online match used the walls of the scan five before it.
   // The odometry is exact. Without the rematch each edge's value is the online estimates'
   // relative pose, and the graph's odometry scale bends to them: the path stays 1 % short.
-  const OccupancyGrid truth = Comb();
-  const LaserParams laser;
   Rng rng(3);
-  std::vector<MappedScan> scans;
-  std::vector<Pose2d> true_poses;
-  for (int k = 0; k < 50; ++k) {
-    const Pose2d at{Point2d(0.6 + 0.4 * k, 1.0), 0.0};
-    MappedScan m;
-    m.scan = SimulateLaserScan(truth, at, laser, rng);
-    m.odometry = at;
-    m.travel_m = 0.4 * k;
-    m.moved_m = k > 0 ? 0.4 : 0.0;
-    m.variance_m2 = 1e-4;
-    m.variance_rad2 = 1e-5;
-    m.online = Pose2d{Point2d(0.6 + 0.99 * 0.4 * k, 1.0), 0.0};
-    if (k > 0) {
-      const Eigen::Matrix3d information = Eigen::Vector3d(1e5, 1e5, 1e6).asDiagonal();
-      m.sources.push_back(ScanMatch::Source{std::max(0, k - 5), 200, information});
-    }
-    scans.push_back(m);
-    true_poses.push_back(at);
-  }
+  const std::vector<MappedScan> scans = ScansAlongX(Comb(), Point2d(0.6, 1.0), 50, 0.99, 5, rng);
   DiscoveryParams params;
   const PoseGraphRefinement rematched = RefineWithPoseGraph(scans, 1.0, params);
   params.loop_closure.rematch_online_edges = false;
@@ -670,8 +673,8 @@ TEST(PoseGraphRefinement, OnlineEdgesSayWhatTheLaserSaysNotWhatADistortedOnlineM
   ASSERT_EQ(rematched.poses.size(), scans.size());
   double worst_rematched = 0, worst_online = 0;
   for (std::size_t k = 0; k < scans.size(); ++k) {
-    worst_rematched = std::max(worst_rematched, (rematched.poses[k].position_m - true_poses[k].position_m).norm());
-    worst_online = std::max(worst_online, (online.poses[k].position_m - true_poses[k].position_m).norm());
+    worst_rematched = std::max(worst_rematched, (rematched.poses[k].position_m - scans[k].odometry.position_m).norm());
+    worst_online = std::max(worst_online, (online.poses[k].position_m - scans[k].odometry.position_m).norm());
   }
   // Measured 0.028: the rematched path comes out 0.13 % long on this comb (0.015 with the first
   // pass alone; on the default floors' corridors the pass pair is within 1 mm over 1-4 m).
@@ -691,32 +694,16 @@ TEST(PoseGraphRefinement, TheSecondRematchPassTakesOutTheCornersPull) {
   const ScenarioParams scenario = DefaultScenario();
   Rng floor_rng(scenario.seed);
   const Floor floor = GenerateFloor(scenario.floors[0], 0, floor_rng);
-  const LaserParams laser;
   Rng rng(5);
-  std::vector<MappedScan> scans;
-  std::vector<Pose2d> true_poses;
-  for (int k = 0; k < 80; ++k) {
-    const Pose2d at{Point2d(14.0 + 0.4 * k, 45.0), 0.0};
-    ASSERT_EQ(floor.map.at(*floor.map.CellAt(at.position_m)), OccupancyGrid::kFree) << k;
-    MappedScan m;
-    m.scan = SimulateLaserScan(floor.map, at, laser, rng);
-    m.odometry = at;
-    m.travel_m = 0.4 * k;
-    m.moved_m = k > 0 ? 0.4 : 0.0;
-    m.variance_m2 = 1e-4;
-    m.variance_rad2 = 1e-5;
-    m.online = at;
-    if (k > 0) m.sources.push_back(ScanMatch::Source{std::max(0, k - 10), 200, Eigen::Vector3d(1e5, 1e5, 1e6).asDiagonal()});
-    scans.push_back(m);
-    true_poses.push_back(at);
-  }
+  const std::vector<MappedScan> scans = ScansAlongX(floor.map, Point2d(14.0, 45.0), 80, 1.0, 10, rng);
+  for (const MappedScan& m : scans) ASSERT_EQ(floor.map.at(*floor.map.CellAt(m.odometry.position_m)), OccupancyGrid::kFree);
   DiscoveryParams params;
   params.heading_reference.enabled = false;
   const PoseGraphRefinement two = RefineWithPoseGraph(scans, 1.0, params);
   params.loop_closure.rematch_outlier_m = 0;
   const PoseGraphRefinement one = RefineWithPoseGraph(scans, 1.0, params);
-  const double end_two = two.poses.back().position_m.x() - true_poses.back().position_m.x();
-  const double end_one = one.poses.back().position_m.x() - true_poses.back().position_m.x();
+  const double end_two = two.poses.back().position_m.x() - scans.back().odometry.position_m.x();
+  const double end_one = one.poses.back().position_m.x() - scans.back().odometry.position_m.x();
   EXPECT_LT(std::abs(end_two), 0.01);  // measured +2.7 mm at 31.6 m
   EXPECT_LT(end_one, -0.015);          // -22 mm: every edge pulled short
   EXPECT_NEAR(two.scale, 1.0, 0.0003);  // 1.00008 (one pass: 0.99936)
