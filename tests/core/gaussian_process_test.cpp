@@ -233,6 +233,34 @@ TEST(GaussianProcess, GridPredictionsAgreeWithSinglePoints) {
   }
 }
 
+// The map's single-precision variances against double, where single's rounding bites most:
+// dense readings (300 in 15 x 15 m, spacing about 0.9 m), a long length scale, and noise from
+// 2 dB down to the fit's lower bound (0.3 dB, K's condition number near 1e6). Points on the
+// readings (variance near its floor), between them and beyond them.
+TEST(GaussianProcess, SinglePrecisionVariancesAgreeWithDouble) {
+  for (const double noise_db : {2.0, 0.8, 0.3}) {
+    Rng rng(11);
+    const Hyperparameters h{10.0, 4.0, noise_db};
+    const Sample s = DrawFromGp(300, 15, h, -60, rng);
+    const GaussianProcess gp = GaussianProcess::WithHyperparameters(s.x, s.y, h, FitParams{});
+    std::vector<Point2d> points(s.x.begin(), s.x.begin() + 40);
+    for (int i = 0; i < 25; ++i) {
+      for (int j = 0; j < 12; ++j) points.emplace_back(-2.0 + 0.8 * i, -2.0 + 1.6 * j);
+    }
+    Eigen::VectorXd mean_d, var_d, read_d, mean_s, var_s, read_s;
+    gp.Predict(points, mean_d, var_d, &read_d, VariancePrecision::kDouble);
+    gp.Predict(points, mean_s, var_s, &read_s, VariancePrecision::kSingle);
+    EXPECT_TRUE((mean_s.array() == mean_d.array()).all()) << "the means stay double";
+    const double worst = (var_s - var_d).cwiseAbs().maxCoeff();
+    const double worst_share = ((var_s - var_d).array().abs() / var_d.array()).maxCoeff();
+    EXPECT_LE(worst, 1e-5 * 100) << "noise " << noise_db << " dB";  // 1e-5 of sigma_f^2
+    // Measured: 1.1e-4 / 1.9e-4 / 5.2e-4 dB^2; as a share of the variance 1.3e-4 / 1.1e-3 / 5.2e-3
+    // (the smallest variances 0.21 / 0.039 / 0.0064 dB^2).
+    EXPECT_LE(worst_share, noise_db >= 2 ? 2e-4 : 1e-2) << "noise " << noise_db << " dB: smallest variance " << var_d.minCoeff();
+    EXPECT_TRUE(((read_s - var_s).array() - noise_db * noise_db).abs().maxCoeff() < 1e-12);
+  }
+}
+
 TEST(GaussianProcess, FitRecoversTheHyperparametersOfItsOwnSamples) {
   Rng rng(2);
   const Hyperparameters truth{6.0, 3.0, 2.0};

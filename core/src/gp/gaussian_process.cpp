@@ -646,17 +646,24 @@ Eigen::MatrixXd KernelMatrix(const std::vector<Point2d>& x_m, const Hyperparamet
 }
 
 void GaussianProcess::Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,
-                              Eigen::VectorXd* reading_variance_db2) const {
+                              Eigen::VectorXd* reading_variance_db2, VariancePrecision precision) const {
   const auto m = static_cast<Eigen::Index>(x.size());
   const double sf2 = hyper_.signal_sigma_db * hyper_.signal_sigma_db;
   const double inv_2l2 = 0.5 / (hyper_.length_scale_m * hyper_.length_scale_m);
   Eigen::MatrixXd Ks = SeKernel(x_, x, sf2, inv_2l2, false);  // k(X, x*)
   mean_db = Ks.transpose() * alpha_;
   for (Eigen::Index j = 0; j < m; ++j) mean_db(j) += MeanAt(x[static_cast<std::size_t>(j)]);
-  detail::SolveLowerInPlace(factor_, Ks);  // V = L^-1 k*
   variance_db2.resize(m);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    variance_db2(j) = std::max(0.0, sf2 - detail::Dot(Ks.col(j).data(), Ks.col(j).data(), Ks.rows()));
+  if (precision == VariancePrecision::kSingle) {
+    const Eigen::MatrixXf factor = factor_.cast<float>();  // dtrsm reads its lower triangle only
+    Eigen::MatrixXf v = Ks.cast<float>();
+    detail::SolveLowerInPlace(factor, v);  // V = L^-1 k*
+    for (Eigen::Index j = 0; j < m; ++j) variance_db2(j) = std::max(0.0, sf2 - v.col(j).cast<double>().squaredNorm());
+  } else {
+    detail::SolveLowerInPlace(factor_, Ks);  // V = L^-1 k*
+    for (Eigen::Index j = 0; j < m; ++j) {
+      variance_db2(j) = std::max(0.0, sf2 - detail::Dot(Ks.col(j).data(), Ks.col(j).data(), Ks.rows()));
+    }
   }
   if (reading_variance_db2) {
     *reading_variance_db2 = variance_db2.array() + hyper_.noise_sigma_db * hyper_.noise_sigma_db;

@@ -16,6 +16,8 @@ void dgemm_(const char* transa, const char* transb, const int* m, const int* n, 
             const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
 void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
             const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
+void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const float* alpha, const float* a, const int* lda, float* b, const int* ldb);
 void openblas_set_num_threads(int threads);
 }
 
@@ -97,15 +99,23 @@ void InverseFromCholesky(Eigen::MatrixXd& a) {
   a.triangularView<Eigen::StrictlyUpper>() = a.transpose();
 }
 
-void SolveLowerInPlace(const Eigen::MatrixXd& l, Eigen::MatrixXd& b) {
+namespace {
+// b = L^-1 b through the BLAS triangular solve of b's precision.
+template <typename Matrix, typename Trsm>
+void SolveLower(const Matrix& l, Matrix& b, Trsm trsm) {
   SingleThreaded();
   AUF_CHECK(l.rows() == l.cols() && l.rows() == b.rows()) << "solve of " << l.rows() << " x " << l.cols() << " with "
                                                           << b.rows() << " x " << b.cols();
   const int m = static_cast<int>(b.rows()), n = static_cast<int>(b.cols());
   if (m == 0 || n == 0) return;
-  const double one = 1.0;
-  dtrsm_("L", "L", "N", "N", &m, &n, &one, l.data(), &m, b.data(), &m);
+  const typename Matrix::Scalar one = 1;
+  trsm("L", "L", "N", "N", &m, &n, &one, l.data(), &m, b.data(), &m);
 }
+}  // namespace
+
+void SolveLowerInPlace(const Eigen::MatrixXd& l, Eigen::MatrixXd& b) { SolveLower(l, b, dtrsm_); }
+
+void SolveLowerInPlace(const Eigen::MatrixXf& l, Eigen::MatrixXf& b) { SolveLower(l, b, strsm_); }
 
 void MultiplyAdd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c, double alpha, double beta) {
   SingleThreaded();

@@ -26,6 +26,8 @@ void InvertLowerTriangular(Eigen::MatrixXd& a);
 
 /// b = L^-1 b for the lower-triangular factor L in the lower triangle of `l` (dtrsm).
 void SolveLowerInPlace(const Eigen::MatrixXd& l, Eigen::MatrixXd& b);
+/// The same in single precision (strsm), twice as fast.
+void SolveLowerInPlace(const Eigen::MatrixXf& l, Eigen::MatrixXf& b);
 
 /// c = alpha a b + beta c (dgemm). \pre the shapes agree; c is resized when beta == 0.
 void MultiplyAdd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c, double alpha, double beta);

@@ -116,7 +116,10 @@ void PredictMap(const std::vector<Point2d>& x, const Eigen::VectorXd& y, const g
                 const gp::FitParams& fit, const std::vector<Point2d>& points, const SignalRecoveryParams& params,
                 Eigen::VectorXd& mean, Eigen::VectorXd& reading) {
   Eigen::VectorXd variance;
-  auto whole = [&] { gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading); };
+  const auto precision = params.map_variance_single ? gp::VariancePrecision::kSingle : gp::VariancePrecision::kDouble;
+  auto whole = [&] {
+    gp::GaussianProcess::WithHyperparameters(x, y, hyper, fit).Predict(points, mean, variance, &reading, precision);
+  };
   const std::size_t n = x.size();
   const auto tile_readings = static_cast<std::size_t>(params.map_tile_readings);
   if (tile_readings == 0 || n <= tile_readings || points.size() < 2) return whole();
@@ -158,7 +161,7 @@ void PredictMap(const std::vector<Point2d>& x, const Eigen::VectorXd& y, const g
     } else {
       const Eigen::Map<const Eigen::VectorXd> values(tile.y.data(), static_cast<Eigen::Index>(tile.y.size()));
       gp::GaussianProcess::WithHyperparameters(tile.x, values, hyper, mean_model, fit)
-          .Predict(tile.points, tile_mean, variance, &tile_reading);
+          .Predict(tile.points, tile_mean, variance, &tile_reading, precision);
     }
     for (Eigen::Index k = 0; k < m; ++k) {
       mean(static_cast<Eigen::Index>(tile.at[static_cast<std::size_t>(k)])) = tile_mean(k);

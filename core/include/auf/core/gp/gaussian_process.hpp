@@ -164,6 +164,16 @@ struct Prediction {
   double reading_variance_db2 = 0;
 };
 
+/// The arithmetic of the posterior variances' triangular solve, V = L^-1 k(X, x*), the
+/// prediction's costliest step (n^2 m for n readings and m points). kSingle does it in single
+/// precision, about twice as fast; the factor itself, the means and the sums of squares stay
+/// double. As a variance is sigma_f^2 - |v|^2, its error is about |v|^2 times single's
+/// rounding, at most some 1e-5 of sigma_f^2 (tests/core/gaussian_process_test.cpp, 300
+/// readings at 0.9 m spacing, sigma_f 10 dB: 1e-4 dB^2 at sigma_n 2 dB, where that is 1e-4 of
+/// the smallest variance; 5e-4 dB^2 at the fit's lowest noise, 0.3 dB, where the variances on
+/// the readings fall to 0.006 dB^2 and the error is 0.5 % of them).
+enum class VariancePrecision { kDouble, kSingle };
+
 class GaussianProcess {
  public:
   /// Fits the mean function and optimises the hyperparameters. \throws InputError for fewer than
@@ -182,7 +192,8 @@ class GaussianProcess {
   Prediction Predict(const Point2d& x) const;
   /// Batch prediction: means and latent variances (and reading variances when asked).
   void Predict(const std::vector<Point2d>& x, Eigen::VectorXd& mean_db, Eigen::VectorXd& variance_db2,
-               Eigen::VectorXd* reading_variance_db2 = nullptr) const;
+               Eigen::VectorXd* reading_variance_db2 = nullptr,
+               VariancePrecision precision = VariancePrecision::kDouble) const;
 
   double MeanAt(const Point2d& x) const { return mean_.At(x); }  ///< The mean function alone.
   const MeanModel& mean() const { return mean_; }

@@ -75,6 +75,11 @@ struct SignalRecoveryParams {
   /// for n readings and m grid points). The default scenario's 3F ring corridor is one region of
   /// 2 800 scans: map time per floor 70 s whole, 41 s at 800, 30 s at 400, maps equal to 0.001 dB.
   int map_tile_readings = 400;
+  /// The map's variances by a single-precision triangular solve (gp::VariancePrecision); the
+  /// means stay double. Peer data, 1000 scans, one thread: stage (d) 124 -> 102 ms; the written
+  /// map (two decimals) differs from double's in one variance of 21 760, by 0.01 dB^2 (a
+  /// rounding edge), and every quality figure is the same. Off: double throughout.
+  bool map_variance_single = true;
   /// The mean function of (b)'s and (d)'s GPs for an AP whose position is known (the others keep
   /// the constant mean). kConstant: the readings' mean, as the paper and the peer (scikit-learn's
   /// normalize_y) have it. kLogDistance: a + b log10(d), the path loss. kMultiWall: that plus a
