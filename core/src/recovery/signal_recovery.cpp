@@ -25,6 +25,8 @@ void SignalRecoveryParams::Validate() const {
   require(border_margin_m >= 0, "border_margin_m", border_margin_m, "must be >= 0");
   require(map_weak_spacing_m >= 0, "map_weak_spacing_m", map_weak_spacing_m, "must be >= 0");
   require(min_map_readings >= 2, "min_map_readings", min_map_readings, "must be >= 2");
+  require(map_warm_relative_tolerance > 0 && map_warm_relative_tolerance < 1, "map_warm_relative_tolerance",
+          map_warm_relative_tolerance, "must be in (0, 1)");
   require(map_tile_readings == 0 || map_tile_readings >= 50, "map_tile_readings", map_tile_readings,
           "must be 0 (never) or >= 50");
   require(threads >= 1 && threads <= 64, "threads", threads, "must be in [1, 64]");
@@ -263,6 +265,7 @@ FingerprintMap FitFingerprintMap(const FingerprintDatabase& db, const std::vecto
           fit.initial = d->final_fit;
           if (d->inlier_noise_sigma_db > 0) fit.initial->noise_sigma_db = d->inlier_noise_sigma_db;
           fit.restarts = 0;
+          fit.relative_tolerance = params.map_warm_relative_tolerance;
         }
         fit.max_fit_points = params.map_max_fit_points;
         // ML-II on the region's own cells (all of them when too few); the posterior on all.

@@ -57,6 +57,16 @@ struct SignalRecoveryParams {
   double match_radius_m = 1.0;
   bool map_reoptimise = true;
   int map_max_fit_points = 100;  ///< With map_reoptimise: ML-II's likelihood blocks (gp::FitParams::max_fit_points).
+  /// With map_reoptimise, for a map fit warm-started from (b)'s: ML-II's stopping rule
+  /// (gp::FitParams::relative_tolerance; (b) and the cold fits keep theirs, 1e-4). The warm
+  /// start lies near the optimum, and the map needs the hyperparameters to their statistical
+  /// resolution only: 1e-3 of a task's log likelihood is some 0.7 nat at 250 readings, about one
+  /// standard error of the hyperparameters. Peer data, one thread, stage (d) against 1e-4: 1000
+  /// scans 102 -> 91 ms, maps 0.733 / 0.910 -> 0.734 / 0.905 dB (2.4 / 5 GHz); 300 scans (five
+  /// seeds) within +-0.01 dB; 3000 scans 0.473 / 0.708 -> 0.474 / 0.709 dB. Default scenario
+  /// (seed 1): AuF maps 3.270 -> 3.266 dB (3F), 2.935 -> 2.938 dB (6F). Applied to the cold fits
+  /// as well it cost the baseline's 6F map 0.17 dB, which is why it is for warm starts only.
+  double map_warm_relative_tolerance = 1e-3;
   double border_margin_m = 1.6;
   /// The map also fits the readings at the weak value (lost on both bands, or never recovered):
   /// off, they are left out (a lost reading says nothing of the signal there); on, they enter as
