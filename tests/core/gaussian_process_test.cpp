@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <string>
 
 #include "auf/core/error.hpp"
 #include "auf/core/rng.hpp"
@@ -260,42 +259,6 @@ TEST(GaussianProcess, SinglePrecisionVariancesAgreeWithDouble) {
     EXPECT_LE(worst_share, noise_db >= 2 ? 2e-4 : 1e-2) << "noise " << noise_db << " dB: smallest variance " << var_d.minCoeff();
     EXPECT_TRUE(((read_s - var_s).array() - noise_db * noise_db).abs().maxCoeff() < 1e-12);
   }
-}
-
-// ML-II's start from the semivariogram lands near the kernel that drew the readings: the length
-// scale and noise within a factor of 1.6, the signal within 2 (measured: l 0.87-1.26, sigma_n
-// 1.03-1.16, sigma_f 0.86-0.96 of the truth), on both sides of the 600-reading subsample.
-TEST(GaussianProcess, VariogramStartIsNearTheKernelThatDrewTheReadings) {
-  struct Case {
-    int n;
-    double size_m;
-    Hyperparameters truth;
-  };
-  for (const Case& c : {Case{300, 25, {6.0, 3.0, 2.0}}, Case{300, 20, {8.0, 1.5, 3.0}}, Case{250, 30, {5.0, 5.0, 1.0}},
-                        Case{900, 30, {6.0, 2.5, 2.5}}}) {
-    Rng rng(5);
-    const Sample s = DrawFromGp(c.n, c.size_m, c.truth, 0, rng);
-    const Hyperparameters h = VariogramHyperparameters(s.x, s.y);
-    const std::string what = "n " + std::to_string(c.n) + ", l " + std::to_string(c.truth.length_scale_m);
-    EXPECT_NEAR(std::log(h.length_scale_m / c.truth.length_scale_m), 0, std::log(1.6)) << what << ": l " << h.length_scale_m;
-    EXPECT_NEAR(std::log(h.noise_sigma_db / c.truth.noise_sigma_db), 0, std::log(1.6)) << what << ": sigma_n " << h.noise_sigma_db;
-    EXPECT_NEAR(std::log(h.signal_sigma_db / c.truth.signal_sigma_db), 0, std::log(2.0)) << what << ": sigma_f " << h.signal_sigma_db;
-  }
-  // No spatial structure (white noise): the curve is flat at the variance, the nugget takes
-  // most of it (at most 0.8 of the variance), and the start says "mostly noise".
-  Rng rng(6);
-  std::vector<Point2d> x;
-  Eigen::VectorXd y(200);
-  for (int i = 0; i < 200; ++i) {
-    x.emplace_back(rng.Uniform(0, 10), rng.Uniform(0, 10));
-    y(i) = 3 * rng.Normal();
-  }
-  const Hyperparameters white = VariogramHyperparameters(x, y);
-  const double spread = std::sqrt((y.array() - y.mean()).square().mean());
-  EXPECT_GE(white.noise_sigma_db, 0.7 * spread);
-  EXPECT_LE(white.noise_sigma_db, std::sqrt(0.8) * spread + 1e-9);
-  EXPECT_GT(white.noise_sigma_db, 1.5 * white.signal_sigma_db);
-  EXPECT_THROW(VariogramHyperparameters({Point2d(0, 0)}, Eigen::VectorXd::Zero(1)), InputError);
 }
 
 TEST(GaussianProcess, FitRecoversTheHyperparametersOfItsOwnSamples) {

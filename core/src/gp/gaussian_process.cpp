@@ -5,7 +5,6 @@
 #include <Eigen/QR>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -367,80 +366,6 @@ std::vector<std::vector<std::size_t>> CompositeBlockIndices(const std::vector<Po
   return blocks;
 }
 
-Hyperparameters VariogramHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db) {
-  CheckInputs(x_m, residual_db);
-  const std::vector<Point2d>& x = x_m;
-  const Eigen::VectorXd& r = residual_db;
-  const double spread = std::max(std::sqrt((r.array() - r.mean()).square().mean()), 1.0);
-  Point2d lo = x.front(), hi = x.front();
-  for (const Point2d& p : x) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double extent = std::max((hi - lo).norm(), 1.0);
-  Hyperparameters start{spread, extent / 4, spread / 3};
-  const auto n = static_cast<Eigen::Index>(r.size());
-  const Eigen::Index stride = std::max<Eigen::Index>(1, (n + 599) / 600);
-  constexpr int kBins = 20;
-  const double width = extent / 40;
-  // The readings kept, sorted by x: a pair further apart in x than the last bin is skipped.
-  std::vector<Eigen::Index> order;
-  for (Eigen::Index i = 0; i < n; i += stride) order.push_back(i);
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return x[static_cast<std::size_t>(a)].x() < x[static_cast<std::size_t>(b)].x() ||
-           (x[static_cast<std::size_t>(a)].x() == x[static_cast<std::size_t>(b)].x() && a < b);
-  });
-  const auto m = static_cast<Eigen::Index>(order.size());
-  Eigen::ArrayXd px(m), py(m), pr(m);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const Point2d& p = x[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
-    px(k) = p.x();
-    py(k) = p.y();
-    pr(k) = r(order[static_cast<std::size_t>(k)]);
-  }
-  // Pairs beyond the last bin go into an overflow bin (no branch to mispredict), into four
-  // interleaved accumulators (neighbouring pairs fall into the same bin, and one accumulator
-  // would chain every addition on the one before).
-  std::array<std::array<double, kBins + 1>, 4> sums{}, counts{};
-  const double reach = kBins * width;
-  Eigen::ArrayXd bins, half_d2;
-  for (Eigen::Index i = 0; i + 1 < m; ++i) {
-    Eigen::Index end = i + 1;
-    while (end < m && px(end) - px(i) < reach) ++end;
-    const Eigen::Index len = end - i - 1;
-    if (len == 0) continue;
-    bins = (((px.segment(i + 1, len) - px(i)).square() + (py.segment(i + 1, len) - py(i)).square()).sqrt() / width)
-               .floor()
-               .min(static_cast<double>(kBins));
-    half_d2 = 0.5 * (pr.segment(i + 1, len) - pr(i)).square();
-    for (Eigen::Index k = 0; k < len; ++k) {
-      const auto b = static_cast<std::size_t>(bins(k));
-      sums[static_cast<std::size_t>(k & 3)][b] += half_d2(k);
-      counts[static_cast<std::size_t>(k & 3)][b] += 1;
-    }
-  }
-  std::array<double, kBins> sum{}, count{};
-  for (std::size_t b = 0; b < kBins; ++b) {
-    sum[b] = (sums[0][b] + sums[1][b]) + (sums[2][b] + sums[3][b]);
-    count[b] = (counts[0][b] + counts[1][b]) + (counts[2][b] + counts[3][b]);
-  }
-  constexpr double kMinPairs = 20;
-  int first = 0;
-  while (first < kBins && count[static_cast<std::size_t>(first)] < kMinPairs) ++first;
-  if (first >= kBins - 1) return start;
-  const double variance = spread * spread;
-  const double nugget = std::clamp(sum[static_cast<std::size_t>(first)] / count[static_cast<std::size_t>(first)],
-                                   0.05 * variance, 0.8 * variance);
-  const double half_way = nugget + 0.5 * (variance - nugget);
-  for (int b = first + 1; b < kBins; ++b) {
-    const auto k = static_cast<std::size_t>(b);
-    if (count[k] < kMinPairs || sum[k] / count[k] < half_way) continue;
-    const double h = (b + 0.5) * width;  // the bin's middle
-    return Hyperparameters{std::sqrt(variance - nugget), h / std::sqrt(2 * std::log(2.0)), std::sqrt(nugget)};
-  }
-  return start;
-}
-
 HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& y_db, const FitParams& params) {
   params.Validate();
   CheckInputs(x_m, y_db);
@@ -455,10 +380,18 @@ HyperparameterFit FitHyperparameters(const std::vector<Point2d>& x_m, const Eige
                               std::log(params.noise_sigma_min_db));
   const Eigen::Vector3d upper(std::log(params.signal_sigma_max_db), std::log(params.length_scale_max_m),
                               std::log(params.noise_sigma_max_db));
-  // The start: the warm one given, or the residuals' semivariogram.
-  const Hyperparameters start_at = params.initial ? *params.initial : VariogramHyperparameters(x_m, residual);
-  const Eigen::Vector3d first(std::log(start_at.signal_sigma_db), std::log(start_at.length_scale_m),
-                              std::log(start_at.noise_sigma_db));
+  // The data-driven start: the residuals' spread, a quarter of the extent, a third of the spread.
+  const double spread = std::max(std::sqrt((residual.array() - residual.mean()).square().mean()), 1.0);
+  Point2d lo = x_m.front(), hi = x_m.front();
+  for (const Point2d& p : x_m) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double extent = std::max((hi - lo).norm(), 1.0);
+  const Eigen::Vector3d first = params.initial ? Eigen::Vector3d(std::log(params.initial->signal_sigma_db),
+                                                                 std::log(params.initial->length_scale_m),
+                                                                 std::log(params.initial->noise_sigma_db))
+                                               : Eigen::Vector3d(std::log(spread), std::log(extent / 4), std::log(spread / 3));
   std::vector<Eigen::Vector3d> starts{first};
   const double factors[] = {1.0 / 3, 3.0};
   for (int k = 0; k < params.restarts; ++k) {

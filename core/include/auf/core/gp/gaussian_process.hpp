@@ -55,8 +55,7 @@ struct FitParams {
   double signal_sigma_min_db = 0.5, signal_sigma_max_db = 40.0;
   double length_scale_min_m = 0.5, length_scale_max_m = 50.0;
   double noise_sigma_min_db = 0.3, noise_sigma_max_db = 15.0;
-  /// Start here instead of the data-driven start (VariogramHyperparameters; a warm start from
-  /// an earlier fit).
+  /// Start here instead of the data-driven start (a warm start from an earlier fit).
   std::optional<Hyperparameters> initial;
   /// From `initial`, the first line search's trial step in log units (of l and sigma_n /
   /// sigma_f; from the data-driven start it is LBFGSpp's 1). A warm start's optimum is
@@ -146,19 +145,6 @@ struct FitSummary {
   double log_marginal_likelihood = 0;
   double jitter = 0;               ///< Added to the diagonal to factorise (0 when none was needed).
 };
-
-/// ML-II's data-driven start: the kernel read off the residuals' empirical semivariogram,
-/// gamma(h) = E[(r_i - r_j)^2] / 2 over pairs about h apart, which for this kernel is
-/// sigma_n^2 + sigma_f^2 (1 - exp(-h^2 / 2 l^2)). The closest pairs' gamma (the nugget) gives
-/// sigma_n^2, the residuals' variance less it sigma_f^2, and the distance where gamma has come
-/// half the way from nugget to sill, h = l sqrt(2 ln 2), gives l. Distances are binned by
-/// extent / 40 up to half the extent, on at most 600 readings (evenly strided); where the curve
-/// says nothing (fewer than 20 pairs in the bins, no rise) the start is a quarter of the extent
-/// and a third of the residuals' spread, as it was before. From this start, ML-II needs fewer
-/// evaluations to the same optimum: peer data (detection's cold fits) 6.9 -> 5.1 evaluations
-/// per fit at 1000 scans, 9.3 -> 7.2 at 300, 6.9 -> 4.5 at 3000; default scenario 12.7 -> 7.9.
-/// \throws InputError as FitHyperparameters.
-Hyperparameters VariogramHyperparameters(const std::vector<Point2d>& x_m, const Eigen::VectorXd& residual_db);
 
 /// Hyperparameters by ML-II without the posterior (for callers that factorise themselves).
 struct HyperparameterFit {
