@@ -64,8 +64,9 @@ struct SignalRecoveryParams {
   /// standard error of the hyperparameters. Peer data, one thread, stage (d) against 1e-4: 1000
   /// scans 102 -> 91 ms, maps 0.733 / 0.910 -> 0.734 / 0.905 dB (2.4 / 5 GHz); 300 scans (five
   /// seeds) within +-0.01 dB; 3000 scans 0.473 / 0.708 -> 0.474 / 0.709 dB. Default scenario
-  /// (seed 1): AuF maps 3.270 -> 3.266 dB (3F), 2.935 -> 2.938 dB (6F). Applied to the cold fits
-  /// as well it cost the baseline's 6F map 0.17 dB, which is why it is for warm starts only.
+  /// (seed 1): AuF maps 3.270 -> 3.266 dB (3F), 2.935 -> 2.938 dB (6F); the authors' 3F_corridor
+  /// walk, lost-recovered Bayes + PF, 3.41 / 6.98 -> 3.45 / 7.07 m mean / max. Applied to the cold
+  /// fits as well it cost the baseline's 6F map 0.17 dB, which is why it is for warm starts only.
   double map_warm_relative_tolerance = 1e-3;
   double border_margin_m = 1.6;
   /// The map also fits the readings at the weak value (lost on both bands, or never recovered):
