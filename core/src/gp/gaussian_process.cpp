@@ -655,7 +655,7 @@ void GaussianProcess::Predict(const std::vector<Point2d>& x, Eigen::VectorXd& me
   for (Eigen::Index j = 0; j < m; ++j) mean_db(j) += MeanAt(x[static_cast<std::size_t>(j)]);
   variance_db2.resize(m);
   if (precision == VariancePrecision::kSingle) {
-    const Eigen::MatrixXf factor = factor_.cast<float>();  // dtrsm reads its lower triangle only
+    const Eigen::MatrixXf factor = factor_.cast<float>();  // strsm reads its lower triangle only
     Eigen::MatrixXf v = Ks.cast<float>();
     detail::SolveLowerInPlace(factor, v);  // V = L^-1 k*
     for (Eigen::Index j = 0; j < m; ++j) variance_db2(j) = std::max(0.0, sf2 - v.col(j).cast<double>().squaredNorm());
