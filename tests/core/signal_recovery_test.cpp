@@ -286,6 +286,32 @@ TEST(SignalRecovery, BorderCellsEnterTheMapButNotItsHyperparameters) {
   EXPECT_GT(near, 0);
 }
 
+// The map fits warm-started from detection stop by map_warm_relative_tolerance; the cold ones
+// (no detection to start from) keep the fit's own rule, whatever that parameter says.
+TEST(SignalRecovery, OnlyWarmStartedMapFitsTakeTheLooserStoppingRule) {
+  Rng rng(8);
+  const World w = MakeWorld(rng, false);
+  const SignalRecoveryResult r = RecoverSignals(w.input, SignalRecoveryParams{});
+  SignalRecoveryParams loose, tight;
+  loose.map_warm_relative_tolerance = 1e-2;
+  tight.map_warm_relative_tolerance = 1e-8;
+  auto map = [&](const SignalRecoveryParams& p, const std::vector<DetectionTask>& warm) {
+    return FitFingerprintMap(r.recovered, w.input.region_of_location, w.input.aps, w.input.grid_m, w.input.region_of_grid,
+                             p, warm);
+  };
+  EXPECT_EQ(map(loose, {}).mean_dbm, map(tight, {}).mean_dbm) << "cold fits ignore it";
+  const FingerprintMap a = map(loose, r.detection), b = map(tight, r.detection);
+  double largest = 0;
+  for (std::size_t k = 0; k < a.mean_dbm.size(); ++k) {
+    if (std::isfinite(a.mean_dbm[k])) largest = std::max(largest, std::abs(a.mean_dbm[k] - b.mean_dbm[k]));
+  }
+  EXPECT_GT(largest, 0) << "warm fits take it";
+  EXPECT_LT(largest, 0.5) << "and stop near the same optimum";
+  SignalRecoveryParams bad;
+  bad.map_warm_relative_tolerance = 0;
+  EXPECT_THROW(bad.Validate(), ConfigError);
+}
+
 // A region with more readings than map_tile_readings computes its posterior in tiles, each from
 // the readings within 3 length scales: the map is the whole posterior's to rounding.
 TEST(SignalRecovery, ALargeRegionsTiledMapIsTheWholePosterior) {
