@@ -252,6 +252,7 @@ TEST(GaussianProcess, SinglePrecisionVariancesAgreeWithDouble) {
     gp.Predict(points, mean_s, var_s, &read_s, VariancePrecision::kSingle);
     EXPECT_TRUE((mean_s.array() == mean_d.array()).all()) << "the means stay double";
     const double worst = (var_s - var_d).cwiseAbs().maxCoeff();
+    EXPECT_GT(worst, 0) << "the single-precision path ran";
     const double worst_share = ((var_s - var_d).array().abs() / var_d.array()).maxCoeff();
     EXPECT_LE(worst, 1e-5 * 100) << "noise " << noise_db << " dB";  // 1e-5 of sigma_f^2
     // Measured: 1.1e-4 / 1.9e-4 / 5.2e-4 dB^2; as a share of the variance 1.3e-4 / 1.1e-3 / 5.2e-3

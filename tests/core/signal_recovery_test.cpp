@@ -312,6 +312,27 @@ TEST(SignalRecovery, OnlyWarmStartedMapFitsTakeTheLooserStoppingRule) {
   EXPECT_THROW(bad.Validate(), ConfigError);
 }
 
+// map_variance_single reaches the map: the same means, variances within a thousandth.
+TEST(SignalRecovery, TheMapsSinglePrecisionVariancesAreDoublesToAThousandth) {
+  Rng rng(8);
+  const World w = MakeWorld(rng, false);
+  const SignalRecoveryResult r = RecoverSignals(w.input, SignalRecoveryParams{});
+  SignalRecoveryParams single, twice;
+  twice.map_variance_single = false;
+  auto map = [&](const SignalRecoveryParams& p) {
+    return FitFingerprintMap(r.recovered, w.input.region_of_location, w.input.aps, w.input.grid_m, w.input.region_of_grid,
+                             p, r.detection);
+  };
+  const FingerprintMap a = map(single), b = map(twice);
+  EXPECT_EQ(a.mean_dbm, b.mean_dbm);
+  double worst_share = 0;
+  for (std::size_t k = 0; k < a.variance_db2.size(); ++k) {
+    worst_share = std::max(worst_share, std::abs(a.variance_db2[k] - b.variance_db2[k]) / b.variance_db2[k]);
+  }
+  EXPECT_GT(worst_share, 0) << "the option reaches the map";
+  EXPECT_LT(worst_share, 1e-3);
+}
+
 // A region with more readings than map_tile_readings computes its posterior in tiles, each from
 // the readings within 3 length scales: the map is the whole posterior's to rounding.
 TEST(SignalRecovery, ALargeRegionsTiledMapIsTheWholePosterior) {

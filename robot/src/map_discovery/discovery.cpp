@@ -334,10 +334,10 @@ Eigen::Matrix3d InPoseFrame(const Eigen::Matrix3d& information, double yaw_rad) 
 // gate is 0.06 m).
 //
 // Then once more from there with end points farther than rematch_outlier_m from a wall left out.
-// At the matcher's 0.3 m, the end points just past a corner that
-// the source did not see match the nearest face it did see, 0.1-0.3 m away, and all pull the same
-// way: two scans of the 3F corridors 4 m apart, matched from their true relative pose, came out
-// 9 mm too close (0.23 %; 7.5 mm at 8 m apart), and with that gate 0.8 mm (0.1 mm at 8 m). Over
+// At the matcher's 0.3 m, the end points just past a corner that the source did not see match the
+// nearest face it did see, 0.1-0.3 m away, and all pull the same way: two scans of the 3F
+// corridors 4 m apart, matched from their true relative pose, came out 9 mm too close (0.23 %;
+// 7.5 mm at 8 m apart), and with that gate 0.8 mm (0.1 mm at 8 m). Over
 // exploration seeds 1-8 the second pass took the walls right from 99.1 to 99.7 % (3F) and from
 // 98.9 to 99.7 % (6F); with 0.04 or 0.1 m instead 99.7 % as well.
 ScanMatch MatchSourceWalls(const MappedScan& source, const std::vector<Point2d>& points, const Pose2d& guess,

@@ -38,8 +38,8 @@ enum class ScanMatcher {
 /// walls it matched (ScanMatch::sources), with the information of the end points on each one's
 /// walls: firm across a corridor and in heading, weak along it; each edge's value is measured
 /// again by matching the scan against that source's walls alone (rematch_online_edges), so that
-/// the edges carry what the laser says and not the online map's distortion. The graph is built scan by scan:
-/// every few scans the newest looks for a loop closure, a match against the neighbourhood of a
+/// the edges carry what the laser says and not the online map's distortion. The graph is built
+/// scan by scan: every few scans the newest looks for a loop closure, a match against the neighbourhood of a
 /// scan mapped at least min_travel_m of driving earlier within search_radius_m of the graph's
 /// estimate, accepted only when the walls pin it in every direction; closures the graph disagrees
 /// with are solved in soon after, so that later candidates are searched around corrected poses.
@@ -129,8 +129,7 @@ struct LoopClosureParams {
   /// match is made twice, the second time without the end points farther than
   /// rematch_outlier_m from the source's walls (discovery.cpp, MatchSourceWalls: at the matcher's
   /// 0.3 m the points past a corner the source did not see pull every match the same way).
-  /// Exploration seeds 1-8 per
-  /// default floor, walls right (mean, worst run): 3F 97.4 %, 93.0 % -> 99.7 %, 99.4 % (one pass:
+  /// Exploration seeds 1-8 per default floor, walls right (mean, worst run): 3F 97.4 %, 93.0 % -> 99.7 %, 99.4 % (one pass:
   /// 99.1 %, 98.5 %); 6F 98.7 %, 96.9 % -> 99.7 %, 99.2 % (one pass: 98.9 %, 96.1 %). Free cells
   /// 97.8 -> 98.2 % and 98.2 -> 98.4 %; mean pose error 5.4 -> 2.1 cm and 4.9 -> 2.6 cm.
   bool rematch_online_edges = true;
@@ -313,7 +312,8 @@ struct PoseGraphRefinement {
 /// exploration; `odometry_scale` is the learned calibration the odometry is read at. The graph
 /// is built scan by scan from the first: each new scan is placed by its online estimate relative
 /// to the one before, looks for closures around that estimate, and the graph is solved whenever
-/// a closure disagrees with it. 	hrows ConfigError on bad params, InputError without scans.
+/// a closure disagrees with it. \throws ConfigError on bad params, InputError without scans or
+/// with a non-positive or non-finite odometry_scale.
 PoseGraphRefinement RefineWithPoseGraph(const std::vector<MappedScan>& scans, double odometry_scale,
                                         const DiscoveryParams& params);
 
